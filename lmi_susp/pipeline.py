@@ -43,17 +43,29 @@ def _verify(cm, design):
     return verify(cm.plant, design, rtol=cm.rtol)
 
 
+def _loop_checks(plant, design):
+    from .check.margins import loop_checks
+
+    return loop_checks(plant, design.controller) if design.ok else None
+
+
 def _meet_requirements(cm, design, ver, problem, solver):
     """A requirement-driven redesign, verified like any design, when ``design`` misses an
     enforced loop requirement (:func:`lmi_susp.lmi.requirement_driven.meet_requirements`);
-    otherwise ``(design, ver)`` unchanged."""
+    otherwise ``(design, ver)`` unchanged. Returns ``(design, ver, checks)`` with the loop checks
+    of the returned design on the nominal plant, computed once for the redesign decision and the
+    report."""
     from .check.requirements import resolve
     from .lmi.requirement_driven import meet_requirements
 
     spec, enforced = resolve(problem.requirements, problem.model_type)
     vertices = cm.vertices if cm.vertices and len(cm.vertices) > 1 else None
-    new = meet_requirements(cm.plant, design, cm.synthesis, spec, enforced, solver=solver, vertices=vertices)
-    return (design, ver) if new is None else (new, _verify(cm, new))
+    checks = _loop_checks(cm.plant, design)
+    new = meet_requirements(cm.plant, design, cm.synthesis, spec, enforced, solver=solver, vertices=vertices,
+                            checks=checks)
+    if new is None:
+        return design, ver, checks
+    return new, _verify(cm, new), _loop_checks(cm.plant, new)
 
 
 def _region(design: Design):
@@ -87,7 +99,7 @@ def run(problem, solver: str | None = None, plots_dir: Path | None = None) -> di
     else:
         cm = mod.build(problem)
         design, ver = design_and_verify(cm, solver, problem.model_type)
-        design, ver = _meet_requirements(cm, design, ver, problem, solver)
+        design, ver, checks = _meet_requirements(cm, design, ver, problem, solver)
         analysis = cm.analyse(design, ver) if cm.analyse else {}
         extras = {"model_type": problem.model_type, **cm.extras, **analysis.get("extras", {})}
         extras["summary_rows"] = cm.rows + analysis.get("rows", [])
@@ -96,7 +108,7 @@ def run(problem, solver: str | None = None, plots_dir: Path | None = None) -> di
 
         add_loop_checks(report, cm.plant, design, model_type=problem.model_type,
                         requirements=problem.requirements,
-                        context=cm.requirement_context)
+                        context=cm.requirement_context, checks=checks)
         if plots_dir is not None and design.ok:
             from .plots import design_plots
 

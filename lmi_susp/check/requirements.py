@@ -204,7 +204,7 @@ def _clean_margins(side: dict) -> dict:
 
 
 def add_loop_checks(report: dict, plant, design, *, model_type: str, requirements: dict | None = None,
-                    context: dict | None = None) -> dict:
+                    context: dict | None = None, checks: dict | None = None) -> dict:
     """Add the loop checks and the requirements to a report dict (in place; returns it).
 
     Writes ``verification.margins.input`` (and ``.output`` for dynamic controllers),
@@ -226,13 +226,15 @@ def add_loop_checks(report: dict, plant, design, *, model_type: str, requirement
         The problem's ``requirements:`` section.
     context : dict, optional
         Road-based callables for :func:`evaluate`.
+    checks : dict, optional
+        :func:`lmi_susp.check.margins.loop_checks` of ``design`` on ``plant``, if computed already.
     """
     spec, enforced = resolve(requirements, model_type)
     report.setdefault("warnings", [])
     if not design.ok:
         report["requirements"] = []
         return report
-    checks = loop_checks(plant, design.controller)
+    checks = checks if checks is not None else loop_checks(plant, design.controller)
     v = report.setdefault("verification", {})
     v["margins"] = {side: _clean_margins(val) for side, val in checks["margins"].items()}
     v["fastest_pole_hz"] = checks["fastest_pole_hz"]

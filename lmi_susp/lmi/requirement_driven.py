@@ -114,11 +114,13 @@ def _sf_program(plant, vertices, objective, region, hooks, solver, backoff, scal
                                   backoff=backoff if objective == "hinf" else None, **ch)
 
 
-def _check_vertices(plants, design, loop) -> list[str]:
-    """The loop requirements missed by ``design`` on any of ``plants`` (independent checks)."""
+def _check_vertices(plants, design, loop, checks=None) -> list[str]:
+    """The loop requirements missed by ``design`` on any of ``plants`` (independent checks);
+    ``checks``: :func:`loop_checks` of ``design`` on the single plant, if already computed."""
     out = []
     for i, P in enumerate(plants):
-        bad = failed(evaluate(P, design, loop, checks=loop_checks(P, design.controller))[0])
+        c = checks if checks is not None and len(plants) == 1 else loop_checks(P, design.controller)
+        bad = failed(evaluate(P, design, loop, checks=c)[0])
         where = f" at vertex {i}" if len(plants) > 1 else ""
         out += [describe(r) + where for r in bad]
     return out
@@ -243,7 +245,7 @@ def requirement_driven_output_feedback(plant, spec: dict, *, solver: str = "clar
 
 
 def meet_requirements(plant, design: Design, synthesis: dict, spec: dict, enforced: set, *,
-                      solver: str = "clarabel", vertices=None) -> Design | None:
+                      solver: str = "clarabel", vertices=None, checks=None) -> Design | None:
     """The pipeline's entry point: a requirement-driven redesign when ``design`` misses a loop
     requirement, else ``None`` (keep the design). A redesign for requirements that only warn
     (defaults on ``state_space`` plants) is kept only when it succeeds.
@@ -261,6 +263,9 @@ def meet_requirements(plant, design: Design, synthesis: dict, spec: dict, enforc
     vertices : list of GeneralizedPlant, optional
         Corner plants of a parameter box (robust ``sf_hinf`` / ``h2_sf``: common-X redesign with
         the constraints at every corner; the loop requirements are checked at every corner).
+    checks : dict, optional
+        :func:`lmi_susp.check.margins.loop_checks` of ``design`` on ``plant`` when the caller has
+        them already (used when there are no vertices; the report reuses the same dict).
 
     Returns
     -------
@@ -276,7 +281,7 @@ def meet_requirements(plant, design: Design, synthesis: dict, spec: dict, enforc
     supported = ("sf_hinf", "h2_sf", "hinf_of") if vertices else ("sf_hinf", "hinf_of")
     if not design.ok or not loop or method not in supported:
         return None
-    bad = _check_vertices(vertices or [plant], design, loop)
+    bad = _check_vertices(vertices or [plant], design, loop, checks)
     if not bad:
         return None
     opts = {k: synthesis[k] for k in ("scaling",) if k in synthesis}
