@@ -35,3 +35,24 @@ def test_random_plant_generator_is_seeded_and_covers_the_categories():
     assert np.array_equal(P1.A, P2.A) and c1 == "unstable"
     assert [mod.random_plant(i)[1] for i in range(4)] == list(mod.CATEGORIES)
     assert np.linalg.eigvals(P1.A).real.max() > 0
+
+
+def test_plant_4_high_gain_loop_is_stable_and_verified():
+    """Plant 4 (n = 11, unstable): the gain at γ_b = 1.001 γ* has ‖K‖ ≈ 8e6 and a closed-loop
+    pole at −0.0027 next to poles of magnitude 4e6. Independently of verify's eigenvalue test:
+    the closed-loop Lyapunov equation AᵀP + PA = −I has a positive definite solution (stable),
+    and the design is classified exit 0 with γ* at the Riccati optimum."""
+    import numpy as np
+    import scipy.linalg
+
+    from lmi_susp.lmi.hinf import hinf_state_feedback
+
+    mod = _suite()
+    P, _ = mod.random_plant(4)
+    d = hinf_state_feedback(P)
+    A = np.asarray(P.close_state_feedback(d.K).A)
+    L = scipy.linalg.solve_continuous_lyapunov(A.T, -np.eye(P.n))
+    assert np.linalg.norm(A.T @ L + L @ A + np.eye(P.n), 2) < 1e-3
+    assert np.linalg.eigvalsh(0.5 * (L + L.T)).min() > 0
+    row = mod.classify(4)
+    assert row["class"] == "exit0" and abs(row["gamma_rel_gap"]) < 1e-6

@@ -66,3 +66,31 @@ def test_mixed_channel_bounds_and_pole_region_are_checked_independently():
     d.info["pole_region"] = {"alpha": 1e4, "radius": None, "center": 0.0, "zeta_min": None}
     v2 = verify(PLANT, d)
     assert not v2["passed"] and "channel norm" in v2["reason"] and "region" in v2["reason"]
+
+
+def _with_poles(poles, seed=0):
+    """Q diag(poles) Qᵀ with a random orthogonal Q: eigenvalues known by construction."""
+    Q, _ = np.linalg.qr(np.random.default_rng(seed).standard_normal((len(poles), len(poles))))
+    return Q @ np.diag(poles) @ Q.T
+
+
+def test_a_slow_stable_pole_next_to_very_fast_ones_is_stable():
+    """Random plant 4 of benchmarks/random_plants.py: a high-gain loop (‖K‖ ≈ 8e6) with poles up
+    to 4e6 in magnitude and a slow one at −0.0027. A test relative to the fastest pole
+    (−1e-9·4e6 = −4e-3) called it unstable; its own error bound is ~1e-8."""
+    from lmi_susp.check.verify import hurwitz
+
+    poles = [-4.1e6, -3.0e5, -1.2e3, -2.0, -0.0027]
+    stable, mx = hurwitz(_with_poles(poles))
+    assert stable and mx == pytest.approx(-0.0027, rel=1e-4)
+    stable, mx = hurwitz(_with_poles(poles[:-1] + [+0.0027]))     # the same loop, destabilised
+    assert not stable and mx == pytest.approx(0.0027, rel=1e-4)
+
+
+def test_a_defective_eigenvalue_at_the_axis_is_not_called_stable():
+    """A Jordan block at λ = −1e-12 (closed form): κ = ∞ and within 1e-9 of the axis; one at −1
+    (a double pole) is stable."""
+    from lmi_susp.check.verify import hurwitz
+
+    assert not hurwitz(np.array([[-1e-12, 1.0], [0.0, -1e-12]]))[0]
+    assert hurwitz(np.array([[-1.0, 1.0], [0.0, -1.0]]))[0]

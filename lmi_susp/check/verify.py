@@ -3,7 +3,8 @@
 From the plant and the returned controller, :func:`verify` rebuilds the closed loop w → z and
 recomputes
 
-- the closed-loop poles (``stable``: max Re λ < −1e-9·max(1, |λ|max));
+- the closed-loop poles (``stable``: every eigenvalue left of the axis by more than its own
+  perturbation bound, :func:`hurwitz`);
 - the H∞ norm by Hamiltonian bisection (:func:`lmi_susp.check.norms.hinf_norm`);
 - the H2 norm from the controllability Gramian (:func:`lmi_susp.check.norms.h2_norm`);
 - the eigenvalues of every LMI of the design re-evaluated in numpy at the returned solution
@@ -19,6 +20,7 @@ from __future__ import annotations
 
 import control
 import numpy as np
+import scipy.linalg
 
 from ..design import Design
 from .norms import h2_norm, hinf_norm
@@ -67,12 +69,46 @@ def closed_loop(plant: GeneralizedPlant, design: Design) -> control.StateSpace:
     return plant.close_state_feedback(design.controller)
 
 
-def poles_summary(sys: control.StateSpace) -> tuple[bool, float]:
-    ev = np.linalg.eigvals(np.asarray(sys.A)) if sys.nstates else np.zeros(0)
-    if ev.size == 0:
+def hurwitz(A) -> tuple[bool, float]:
+    """``(stable, max Re λ)`` of ``A``, stability decided per eigenvalue against its own error bound.
+
+    ``A`` is first diagonally balanced (``scipy.linalg.matrix_balance``, a similarity by powers of
+    two, exact in floating point). A backward-stable eigensolver returns the eigenvalues of
+    ``A + E`` with ``‖E‖ ≲ n·u·‖A‖`` (u the unit roundoff); to first order each eigenvalue then
+    moves by at most ``κ_i ‖E‖`` with ``κ_i = ‖y_i‖‖x_i‖ / |y_iᴴ x_i|`` its condition number
+    (left/right eigenvectors ``y_i``, ``x_i``; Golub & Van Loan, *Matrix Computations*, 4th ed.,
+    §7.2.2). ``A`` counts as Hurwitz when every eigenvalue satisfies
+
+    ``Re λ_i < −min(τ, max(100·n·u·‖A‖_F·κ_i, 1e-9·|λ_i|))``,  ``τ = 1e-9·max(1, max_j |λ_j|)``,
+
+    i.e. it lies in the open left half-plane with 100× its first-order perturbation bound to spare
+    (and a damping ratio above 1e-9), or by the margin ``τ`` relative to the fastest pole. The
+    first test judges a slow mode next to very fast ones (a high-gain loop) on its own accuracy;
+    the second covers defective eigenvalues (κ_i = ∞, where the first-order bound does not apply,
+    e.g. a double pole). An eigenvalue within ``τ`` of the axis and with κ_i = ∞ is rejected, as
+    is every eigenvalue with Re λ_i ≥ 0.
+    """
+    A = np.asarray(A, float)
+    n = A.shape[0]
+    if n == 0:
         return True, -np.inf
+    Ab, _ = scipy.linalg.matrix_balance(A, permute=False)
+    ev, yl, xr = scipy.linalg.eig(Ab, left=True, right=True)
     mx = float(np.max(ev.real))
-    return bool(mx < -1e-9 * max(1.0, float(np.max(np.abs(ev))))), mx
+    if not np.all(np.isfinite(ev)):
+        return False, mx
+    cos = np.abs(np.sum(yl.conj() * xr, axis=0)) / (np.linalg.norm(yl, axis=0) * np.linalg.norm(xr, axis=0))
+    with np.errstate(divide="ignore"):
+        kappa = np.where(cos > 0, 1.0 / cos, np.inf)
+    bound = np.maximum(100 * n * np.finfo(float).eps * np.linalg.norm(Ab, "fro") * kappa,
+                       1e-9 * np.abs(ev))
+    tau = 1e-9 * max(1.0, float(np.max(np.abs(ev))))
+    return bool(np.all(ev.real < -np.minimum(bound, tau))), mx
+
+
+def poles_summary(sys: control.StateSpace) -> tuple[bool, float]:
+    """``(stable, max Re λ)`` of the closed loop by :func:`hurwitz`."""
+    return hurwitz(sys.A) if sys.nstates else (True, -np.inf)
 
 
 def lmi_min_eig(lmis: dict) -> float | None:

@@ -70,6 +70,7 @@ import control
 import cvxpy as cp
 import numpy as np
 
+from ..check.verify import hurwitz
 from ..design import Design, SolverInfo
 from ..errors import ProblemError
 from ..plant import GeneralizedPlant, as_plant, scale
@@ -367,10 +368,9 @@ def _phase2(sp: GeneralizedPlant, gs_b: float, solver: str, eps: float, rho: flo
         "closed_loop_brl_max_eig": float(np.linalg.eigvalsh(L_cl).max()),
     })
     # no unverified gain: stable closed loop and a BRL certificate at γ_b (relative tolerance)
-    # stability with the same relative margin as lmi_susp.check.verify (max Re λ < −1e-9·max(1, |λ|))
+    # stability by the same per-eigenvalue error bound as lmi_susp.check.verify (hurwitz)
     brl_tol = 1e-7 * max(1.0, np.linalg.norm(L_cl, 2))
-    stab_tol = -1e-9 * max(1.0, float(np.max(np.abs(poles)))) if poles.size else 0.0
-    if poles.real.max() >= stab_tol or info["closed_loop_brl_max_eig"] > brl_tol:
+    if not hurwitz(Acl)[0] or info["closed_loop_brl_max_eig"] > brl_tol:
         return None, lmis, info, si, ("reconstructed controller failed its closed-loop certificate "
                                       f"(max Re pole {poles.real.max():.3g}, BRL max eig "
                                       f"{info['closed_loop_brl_max_eig']:.3g})")
