@@ -145,7 +145,11 @@ def test_ff_problem_report(tmp_path):
     rep = json.loads(out.read_text())
     band = rep["verification"]["band"]
     assert (band["f_lo_hz"], band["f_hi_hz"]) == (4.0, 8.0)
-    assert band["hinf_band"] <= band["certificate"] and all(c["passed"] for c in rep["constraints"])
+    assert all(c["passed"] for c in rep["constraints"])
+    # sweep ≤ KYP analysis ≤ synthesis certificate, the KYP level equal to the sweep
+    assert band["hinf_band"] <= band["certified_band_kyp"] * (1 + 1e-6)
+    assert band["certified_band_kyp"] <= band["certified_band_synthesis"] * (1 + 1e-6)
+    assert band["certified_band_kyp"] == pytest.approx(band["hinf_band"], rel=1e-4)
 
 
 @pytest.mark.slow
@@ -159,5 +163,5 @@ def test_load_dependent_ff_problem(tmp_path):
     out = tmp_path / "r.json"
     assert main(["solve", str(path), "--json", str(out)]) == 0
     ver = json.loads(out.read_text())["verification"]
-    assert ver["band"]["worst_box"] <= ver["band"]["certificate"]
+    assert ver["band"]["worst_box"] <= ver["band"]["certified_band_synthesis"]
     assert max(ver["constraints_box"]["worst_bound_over_limit"].values()) <= 1.0

@@ -16,8 +16,10 @@ The plant is :func:`lmi_susp.models.quarter_car_plants.constrained_velocity_plan
 its constrainable outputs ``susp_defl`` [m], ``tire_load_ratio`` [-] and ``force`` [N]. The
 report adds ``constraints`` (Gramian bound and simulated bump peak of every limited output,
 :func:`lmi_susp.check.constraints.check_constraints`), ``closed_loop_constraints``, ``bump``
-and, for ``sf_ff_hinf``, ``verification.band`` (swept peak over the band against its
-certificate); a parameter box re-checks every Gramian bound on its corners and grid.
+and, for ``sf_ff_hinf``, ``verification.band`` (swept peak over the band, the exact level of
+the loop by the KYP analysis :func:`lmi_susp.check.band_kyp.band_kyp_level` and the
+synthesis certificate:
+sweep ≤ KYP ≤ synthesis); a parameter box re-checks every Gramian bound on its corners and grid.
 """
 
 from __future__ import annotations
@@ -86,6 +88,7 @@ def build_constrained(problem, syn: dict, p: QuarterCarParams, W, box: dict, rto
 def analyse(cm: CaseModel, design, ver: dict, opts, p, W, perf) -> dict:
     """Independent checks of the limits (and of the band for ``sf_ff_hinf``), added to the
     verification dict in place; report fields and summary rows."""
+    from ..check.band_kyp import band_kyp_level
     from ..check.constraints import band_hinf, check_constraints, energy_peak_bounds
     from ..check.norms import hinf_norm
     from ..models.quarter_car_plants import physical_rms
@@ -138,16 +141,24 @@ def analyse(cm: CaseModel, design, ver: dict, opts, p, W, perf) -> dict:
         sub = _subsystem(cl, perf)
         peak, fpk = band_hinf(sub, f_lo, f_hi)
         cert = design.info["band_gamma"]
+        kyp = band_kyp_level(sub, f_lo, f_hi)["gamma"]  # exact analysis of the loop (GKYP)
         band = {"f_lo_hz": f_lo, "f_hi_hz": f_hi, "hinf_band": peak, "peak_hz": fpk,
-                "certificate": cert, "hinf_entire": hinf_norm(sub)[0]}
+                "certified_band_synthesis": cert, "certified_band_kyp": kyp,
+                "hinf_entire": hinf_norm(sub)[0]}
         plants = (cm.vertices or []) + (cm.grid or [])
         if plants:  # the certificate holds on the whole box: sweep every corner and grid plant
             band["worst_box"] = max(band_hinf(_subsystem(P.close_state_feedback(design.K), perf),
                                               f_lo, f_hi, points=400)[0] for P in plants)
-        band["passed"] = bool(max(peak, band.get("worst_box", 0.0)) <= cert * (1 + cm.rtol))
+        tol = 1 + cm.rtol
+        kyp_ok = kyp is not None and peak <= kyp * tol and kyp <= cert * tol
+        band["passed"] = bool(kyp_ok and max(peak, band.get("worst_box", 0.0)) <= cert * tol)
         ver["band"] = band
-        rows.append([f"band {f_lo:g}–{f_hi:g} Hz peak (sweep)", f"{peak:.6g} at {fpk:.3g} Hz "
-                                                              f"(certificate {cert:.6g})"])
+        kyp_txt = "none found" if kyp is None else f"{kyp:.6g}"
+        rows.append([f"band {f_lo:g}–{f_hi:g} Hz level", f"synthesis certifies {cert:.6g} (sufficient); "
+                     f"KYP analysis of the loop certifies {kyp_txt}; sweep {peak:.6g} at {fpk:.3g} Hz"])
+        if not kyp_ok:
+            reasons.append(f"band: sweep {peak:.6g}, KYP analysis {kyp_txt}, synthesis certificate "
+                           f"{cert:.6g} are not in the order sweep ≤ KYP ≤ synthesis")
         rows.append(["entire-frequency peak", f"{band['hinf_entire']:.6g}"])
         if "worst_box" in band:
             rows.append(["band peak, worst on the box", f"{band['worst_box']:.6g}"])
