@@ -35,6 +35,7 @@ from ..plant import (GeneralizedPlant, scale, solution_coordinates, state_balanc
 from ..check.norms import h2_norm
 from ..check.riccati import lqr_riccati
 from .blocks import EPS, gain, sym
+from .reuse import program
 from .size import check_dimensions
 from .solve import solve_path, tightening
 from .status import FAILED, INFEASIBLE, OPTIMAL, SOLVED
@@ -47,11 +48,30 @@ def lqr_matrix(A, B, Q, R, N, P):
     return cp.bmat([[A.T @ P + P @ A + Q, P @ B + N], [B.T @ P + N.T, R]])
 
 
-class LQRProblem:
-    """A compiled LQR-SDP with ``Q``, ``R``, ``N`` (in balanced coordinates) as cvxpy Parameters.
+class LQRProgram:
+    """``max trace(P)`` s.t. ``L(P) ⪰ 0`` for ``n`` states and ``m`` inputs, with every plant
+    matrix (``A``, ``B``, ``Q``, ``R``, ``N``) a cvxpy Parameter: DPP (parameter × variable
+    products only), so one compiled program serves every plant of that shape
+    (:mod:`lmi_susp.lmi.reuse`)."""
 
-    Build once for fixed ``(A, B)`` and re-solve for new weights with :meth:`solve` — cvxpy
-    reuses the canonicalisation (DPP), which is what makes weight sweeps cheap.
+    def __init__(self, n: int, m: int):
+        self.A = cp.Parameter((n, n))
+        self.B = cp.Parameter((n, m))
+        self.Q = cp.Parameter((n, n), symmetric=True)
+        self.R = cp.Parameter((m, m), symmetric=True)
+        self.N = cp.Parameter((n, m))
+        self.P = cp.Variable((n, n), symmetric=True)
+        L = lqr_matrix(self.A, self.B, self.Q, self.R, self.N, self.P)
+        self.problem = cp.Problem(cp.Maximize(cp.trace(self.P)), [sym(L) >> 0])
+
+
+class LQRProblem:
+    """The LQR-SDP of a fixed ``(A, B)`` in balanced coordinates; :meth:`solve` for weights.
+
+    The cvxpy program is an :class:`LQRProgram` of the plant's shape, taken from
+    :func:`lmi_susp.lmi.reuse.program`: inside :func:`~lmi_susp.lmi.reuse.reusing` (sweeps)
+    every plant of the same shape re-solves one compiled program (DPP), otherwise it is built
+    here. Re-solving for new weights reuses the canonicalisation either way.
     """
 
     def __init__(self, A, B, *, scaling: str = "diagonal", T=None):
@@ -64,12 +84,8 @@ class LQRProblem:
         self.su = 1.0 / np.maximum(np.linalg.norm(self.Tinv @ B, axis=0), 1e-300)
         self.As = self.Tinv @ A @ self.T
         self.Bs = (self.Tinv @ B) * self.su
-        self.Q = cp.Parameter((n, n), symmetric=True)
-        self.R = cp.Parameter((m, m), symmetric=True)
-        self.N = cp.Parameter((n, m))
-        self.P = cp.Variable((n, n), symmetric=True)
-        L = lqr_matrix(self.As, self.Bs, self.Q, self.R, self.N, self.P)
-        self.problem = cp.Problem(cp.Maximize(cp.trace(self.P)), [sym(L) >> 0])
+        self.program = program(("lqr_sdp", n, m), lambda: LQRProgram(n, m))
+        self.problem, self.P = self.program.problem, self.program.P
         self.n, self.m = n, m
 
     def solve(self, Q, R, N=None, *, solver: str = "clarabel", W=None, path=None,
@@ -85,9 +101,13 @@ class LQRProblem:
         Su = np.diag(self.su)
         Qs, Rs, Ns = self.T.T @ Q @ self.T, Su @ R @ Su, self.T.T @ N @ Su
         c = max(np.linalg.norm(Qs, 2), np.linalg.norm(Rs, 2), np.linalg.norm(Ns, 2), 1e-300)
-        self.Q.value, self.R.value, self.N.value = sym(Qs / c), sym(Rs / c), Ns / c
+        g = self.program
+        g.A.value, g.B.value = self.As, self.Bs
+        g.Q.value, g.R.value, g.N.value = sym(Qs / c), sym(Rs / c), Ns / c
+        # warm_start=False: a new Clarabel solver for every solve, never one updated from the
+        # previous data (cvxpy's solver cache), so a reused program gives what a new one gives
         steps = [(f"tol {p.get('tol_gap_abs', 'default')}" if path else "", self.problem,
-                  {**settings, **p}) for p in (path or [{}])]
+                  {"warm_start": False, **settings, **p}) for p in (path or [{}])]
         _, last, info = solve_path(steps, solver)
         if last.status not in SOLVED:
             return Design(method="lqr_sdp", status=info.status, solver=info,
@@ -111,8 +131,82 @@ def _precondition(P, floor: float):
     return V @ np.diag(e ** -0.5) @ V.T
 
 
+def controllable_split(A, B):
+    """Orthogonal controllability staircase ``(Z, nc)`` of ``(A, B)`` (SLICOT AB01ND): in
+    ``x = Z x̃``, ``ZᵀAZ = [[A_c, A_12], [0, A_u]]`` and ``ZᵀB = [B_c; 0]`` with ``(A_c, B_c)``
+    controllable of order ``nc``. Returns the transformed ``(Ã, B̃)`` too: ``(Z, nc, Ã, B̃)``."""
+    from slycot import ab01nd
+
+    n, m = B.shape
+    _, _, nc, _, _, Z, _ = ab01nd(n, m, np.array(A, float, order="F"), np.array(B, float, order="F"),
+                                  jobz="I")
+    Z = np.array(Z)
+    At, Bt = Z.T @ A @ Z, Z.T @ B  # the same similarity as the certificate's, zero blocks exact
+    At[nc:, :nc] = 0.0
+    Bt[nc:] = 0.0
+    return Z, int(nc), At, Bt
+
+
+def _assemble_uncontrollable(At, Bt, nc, Qt, R, Nt, P11, K1):
+    """The maximal ``P̃`` and ``K̃ = [K_1, K_2]`` in staircase coordinates from the controllable
+    block's ``P_11`` (block rows of the Riccati equation ``ÃᵀP̃ + P̃Ã + Q̃ − (P̃B̃ + Ñ)R⁻¹(B̃ᵀP̃ + Ñᵀ) = 0``):
+
+    - (1, 2): ``A_clᵀ P_12 + P_12 A_u = −(P_11 A_12 + Q_12 − K_1ᵀ N_2ᵀ)``, ``A_cl = A_c − B_c K_1``
+      (Sylvester; unique since ``A_cl`` and ``A_u`` are stable), ``K_2 = R⁻¹(B_cᵀ P_12 + N_2ᵀ)``;
+    - (2, 2): ``A_uᵀ P_22 + P_22 A_u = −(A_12ᵀ P_12 + P_12ᵀ A_12 + Q_22 − K_2ᵀ R K_2)`` (Lyapunov).
+
+    Blocks (1, 2) and (2, 2) of the Riccati residual are then zero and block (1, 1) is the
+    reduced SDP's (⪰ 0), so ``L(P) ⪰ 0`` holds for the whole plant when it does for the block."""
+    import scipy.linalg as sla
+
+    Ac, A12, Au, Bc = At[:nc, :nc], At[:nc, nc:], At[nc:, nc:], Bt[:nc]
+    Acl = Ac - Bc @ K1
+    P12 = sla.solve_sylvester(Acl.T, Au, -(P11 @ A12 + Qt[:nc, nc:] - K1.T @ Nt[nc:].T))
+    K2 = np.linalg.solve(R, Bc.T @ P12 + Nt[nc:].T)
+    P22 = sla.solve_continuous_lyapunov(Au.T, -(A12.T @ P12 + P12.T @ A12 + Qt[nc:, nc:] - K2.T @ R @ K2))
+    return np.block([[P11, P12], [P12.T, sym(P22)]]), np.hstack([K1, K2])
+
+
+def lqr_certificate(A, B, Q, R, N, P):
+    """``−L(P)`` (⪯ 0 at a feasible ``P``) in diagonally balanced coordinates with unit-norm input
+    columns and the cost divided by its largest block norm, as :class:`LQRProblem` states it."""
+    n = A.shape[0]
+    T, Tinv, _ = state_balancing(A, B, np.eye(n), "diagonal")
+    su = 1.0 / np.maximum(np.linalg.norm(Tinv @ B, axis=0), 1e-300)
+    Su = np.diag(su)
+    Qs, Rs, Ns = T.T @ Q @ T, Su @ R @ Su, T.T @ N @ Su
+    c = max(np.linalg.norm(Qs, 2), np.linalg.norm(Rs, 2), np.linalg.norm(Ns, 2), 1e-300)
+    return -lqr_matrix(Tinv @ A @ T, (Tinv @ B) * su, Qs / c, Rs / c, Ns / c, T.T @ P @ T / c)
+
+
+def _lqr_reduced(A, B, Q, R, N, W, **kw):
+    """:func:`lqr_sdp` with the SDP on the controllable part only (``reduce=True``); ``None``
+    when ``(A, B)`` is controllable or its uncontrollable part is not stable (then the full SDP
+    runs and reports what it finds)."""
+    n, m = B.shape
+    T, Tinv, _ = state_balancing(A, B, np.eye(n), "diagonal")  # x = T Z x̃, T diagonal
+    Z, nc, At, Bt = controllable_split(Tinv @ A @ T, Tinv @ B)
+    if nc == n or nc == 0 or np.max(np.linalg.eigvals(At[nc:, nc:]).real) >= 0:
+        return None
+    TZ = T @ Z
+    Qt, Nt = sym(TZ.T @ Q @ TZ), TZ.T @ N
+    d = lqr_sdp(At[:nc, :nc], Bt[:nc], Qt[:nc, :nc], R, Nt[:nc], W=None, reduce=False, **kw)
+    if d.K is None:
+        return None
+    Pt, Kt = _assemble_uncontrollable(At, Bt, nc, Qt, R, Nt, d.info["P"], d.K)
+    TZi = Z.T @ Tinv
+    P, K = sym(TZi.T @ Pt @ TZi), Kt @ TZi
+    Wm = np.eye(n) if W is None else np.asarray(W, float)
+    d.controller, d.objective = K, float(np.trace(P @ Wm))
+    d.lmis = {"lqr_lmi": lqr_certificate(A, B, Q, R, N, P)}
+    d.info.update(P=P, controllable_states=nc, states=n)
+    d.solver.attempts = [f"SDP on the controllable subspace ({nc} of {n} states), "
+                         "the rest by Sylvester + Lyapunov"] + d.solver.attempts
+    return d
+
+
 def lqr_sdp(A, B=None, Q=None, R=None, N=None, *, solver: str = "clarabel", W=None,
-            scaling: str = "auto", precondition: str = "riccati") -> Design:
+            scaling: str = "auto", precondition: str = "riccati", reduce: bool = True) -> Design:
     """LQR by semidefinite programming; ``Design.controller = K`` (``u = −Kx``).
 
     ``lqr_sdp(P)`` with a :class:`~lmi_susp.plant.GeneralizedPlant` uses the cost the plant
@@ -127,6 +221,13 @@ def lqr_sdp(A, B=None, Q=None, R=None, N=None, *, solver: str = "clarabel", W=No
     CARE solution (scipy; after diagonal balancing, eigenvalues floored at 1e-6 of the largest)
     is the identity — the refined coordinates of the second pass below, without the first — a
     similarity only: the SDP's own maximiser is returned and compared to nothing it was given.
+    ``reduce=True`` (default): when ``(A, B)`` has an uncontrollable part that is stable (the
+    truck's road and Padé-delay states: 25 of 43), the SDP is solved on the controllable part
+    only (orthogonal staircase, :func:`controllable_split`) and the rest of the maximal ``P``
+    follows from a Sylvester and a Lyapunov equation (:func:`_assemble_uncontrollable`, exact:
+    the maximiser of the full SDP is the stabilising Riccati solution, whose blocks satisfy
+    them); the certificate ``L(P) ⪰ 0`` is stated for the whole plant
+    (:func:`lqr_certificate`) and ``info["controllable_states"]`` records the reduction.
     When CARE fails or that solve does not end optimal, or with ``precondition="none"``:
     ``scaling="auto"`` tries diagonal balancing, then Gramian balancing, then raw coordinates,
     until one returns a P; a second pass then re-solves in the coordinates where that P is the
@@ -147,6 +248,8 @@ def lqr_sdp(A, B=None, Q=None, R=None, N=None, *, solver: str = "clarabel", W=No
     scaling : "auto" | "diagonal" | "gramian" | "none"
         State balancing of the fallback passes.
     precondition : "riccati" | "none"
+    reduce : bool
+        Solve the SDP on the controllable subspace when the rest is stable (see above).
 
     Returns
     -------
@@ -193,7 +296,15 @@ def lqr_sdp(A, B=None, Q=None, R=None, N=None, *, solver: str = "clarabel", W=No
         raise TypeError("lqr_sdp needs a GeneralizedPlant or the matrices A, B, Q and R")
     if precondition not in ("riccati", "none"):
         raise ValueError(f"unknown precondition {precondition!r}")
-    n, m = np.atleast_2d(np.asarray(B, float)).shape
+    B = np.atleast_2d(np.asarray(B, float))
+    n, m = B.shape
+    A = np.asarray(A, float).reshape(n, n)
+    Q, R = np.asarray(Q, float).reshape(n, n), np.asarray(R, float).reshape(m, m)
+    N = np.zeros((n, m)) if N is None else np.asarray(N, float).reshape(n, m)
+    if reduce:
+        d = _lqr_reduced(A, B, Q, R, N, W, solver=solver, scaling=scaling, precondition=precondition)
+        if d is not None:
+            return d
     check_dimensions(n * (n + 1) // 2, [n + m], "LQR SDP")
     attempts, infos = [], []
     if precondition == "riccati":

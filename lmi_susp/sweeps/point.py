@@ -117,21 +117,28 @@ def _reason(report: dict) -> str:
 
 
 def run_point(raw: dict, source, assignment: dict, solver: str | None = None,
-              want_json: bool = False) -> dict:
+              want_json: bool = False, reuse: bool = True) -> dict:
     """Solve one point and return ``{"row": {...}, "json": str | None}``.
 
     ``row`` holds ``status``, ``passed`` (solved and verified, as ``lmi-susp solve`` exit 0),
     ``reason`` (empty when passed) and :func:`flatten_report` of the report; ``json`` is the
     full report JSON when ``want_json``. Never raises for a bad or failing point.
+    ``reuse``: solve inside :func:`lmi_susp.lmi.reuse.reusing`, so programs that support it
+    (the LQR-SDP) re-solve the compiled program of an earlier point of the same structure in
+    this process (same numbers as building it anew; less cvxpy compile time).
     """
+    import contextlib
+
     from ..cases import solve_problem
+    from ..lmi.reuse import reusing
     from ..report import exit_code, to_json
 
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     try:
         problem = build_problem(raw, source, assignment)
-        report = solve_problem(problem, solver=solver)
+        with reusing() if reuse else contextlib.nullcontext():
+            report = solve_problem(problem, solver=solver)
     except ProblemError as err:
         return {"row": {"status": "bad_input", "passed": False,
                         "reason": f"{err.field}: {err.reason}" if err.field else err.reason}, "json": None}

@@ -97,7 +97,7 @@ def _frame(params: list[Param], points: list[dict], rows: list[dict]):
 def sweep(problem, params, *, zip: bool = False, workers: int | None = None, client=None,  # noqa: A002
           scheduler: str | None = None, out: str | Path | None = None, solver: str | None = None,
           json_reports: bool = False, retry_failed: bool = False, progress: bool = False,
-          csv: str | Path | None = None, parquet: str | Path | None = None):
+          csv: str | Path | None = None, parquet: str | Path | None = None, reuse: bool = True):
     """Solve ``problem`` at every point of a grid of field values; verify every point.
 
     Parameters
@@ -129,6 +129,9 @@ def sweep(problem, params, *, zip: bool = False, workers: int | None = None, cli
         Progress bar over completed points on stderr.
     csv, parquet : path, optional
         Also write the table to these files.
+    reuse : bool
+        Re-solve compiled programs across points of the same structure within each process
+        (:mod:`lmi_susp.lmi.reuse`; the LQR-SDP); the numbers are the same either way.
 
     Returns
     -------
@@ -197,7 +200,7 @@ def sweep(problem, params, *, zip: bool = False, workers: int | None = None, cli
     def lost(j, err):  # a lost worker: kept in the table, not journaled, so a re-run retries it
         rows[todo[j]] = {"status": "error", "passed": False, "reason": f"worker: {type(err).__name__}: {err}"}
 
-    execute(run_point, [(raw, src, points[i], solver, json_reports) for i in todo], done, on_lost=lost,
+    execute(run_point, [(raw, src, points[i], solver, json_reports, reuse) for i in todo], done, on_lost=lost,
             workers=workers, scheduler=scheduler, client=client, progress=progress, desc="sweep",
             done_before=reused)
     df = _frame(plist, points, rows)
