@@ -25,6 +25,7 @@ h2_sof     static output feedback u = −K y minimising the H2 cost (gradient se
            LMI; seed 000's limited-state feedback)
 sf_constrained state-feedback H∞ with energy-to-peak limits on named outputs (Chen–Guo 2005)
 sf_ff_hinf finite-frequency H∞ state feedback (generalized KYP lemma) with the same limits
+of_constrained full-order output-feedback H∞ with the same limits (Scherer–Gahinet–Chilali)
 ========== ============================================================================
 """
 
@@ -304,6 +305,27 @@ class SFFFHinfOpts(SFConstrainedOpts):
     slack: Literal["lyapunov", "dilated"] = "lyapunov"
 
 
+class MeasurementNoiseOpts(BaseModel):
+    """``measurement_noise: {susp_defl, body_acc}``: weights [m, m/s² per unit input] of the
+    sensor-noise inputs the quarter_car case adds to ``y = [susp_defl, body_acc]`` (they make
+    ``D21`` full row rank; part of w, so the energy bound covers them)."""
+
+    model_config = ConfigDict(extra="forbid")
+    susp_defl: float = Field(1e-2, gt=0, lt=1e6)
+    body_acc: float = Field(0.1, gt=0, lt=1e6)
+
+
+class OFConstrainedOpts(SFConstrainedOpts):
+    """``of_constrained``: the limits of ``sf_constrained`` met by a full-order output-feedback
+    controller (:func:`lmi_susp.lmi.of_constrained.constrained_hinf_output_feedback`)."""
+
+    backoff: float = Field(0.01, gt=0, le=1)
+    eps: float = Field(1e-7, gt=0, lt=1)
+    rho: float = Field(1e6, gt=1, lt=1e12)
+    max_backoff: float = Field(100.0, gt=0, lt=1e6)
+    measurement_noise: MeasurementNoiseOpts = MeasurementNoiseOpts()
+
+
 # --- adapters --------------------------------------------------------------------------------------
 def _gain_bound_hook(k: float):
     """Constraints ``‖Ỹ‖ ≤ k`` and ``X̃⁻¹ ⪯ kI`` on the scaled state-feedback variables
@@ -487,6 +509,15 @@ def _sf_ff_hinf(plant, o: SFFFHinfOpts, solver, vertices):
         slack=o.slack, solver=solver, backoff=o.backoff, scaling=o.scaling), dict(o.constraints))
 
 
+def _of_constrained(plant, o: OFConstrainedOpts, solver, vertices):
+    from .lmi.of_constrained import constrained_hinf_output_feedback
+
+    E = o.disturbance_energy()
+    return _with_binding(lambda pk: constrained_hinf_output_feedback(
+        plant, pk, E, solver=solver, backoff=o.backoff, scaling=o.scaling, eps=o.eps, rho=o.rho,
+        max_backoff=o.max_backoff), dict(o.constraints))
+
+
 register(Method("lqr", "LQR as an SDP (Clarabel), gain cross-checked against Riccati", LQROpts, _lqr,
                 h2_objective=True))
 register(Method("lqr_riccati", "LQR by the algebraic Riccati equation (scipy CARE; reference)",
@@ -505,3 +536,5 @@ register(Method("sf_constrained", "state-feedback H∞ with energy-to-peak outpu
                 SFConstrainedOpts, _sf_constrained, robust=True))
 register(Method("sf_ff_hinf", "finite-frequency H∞ state feedback (generalized KYP) with output limits",
                 SFFFHinfOpts, _sf_ff_hinf, robust=True))
+register(Method("of_constrained", "output-feedback H∞ with energy-to-peak output limits (SGC)",
+                OFConstrainedOpts, _of_constrained, feedback="output"))

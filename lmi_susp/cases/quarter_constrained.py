@@ -1,4 +1,4 @@
-"""``model.type: quarter_car`` with ``synthesis.method: sf_constrained | sf_ff_hinf`` (issue 12).
+"""``model.type: quarter_car`` with ``synthesis.method: sf_constrained | sf_ff_hinf | of_constrained`` (issue 12).
 
 Problem sections (the rest as in :mod:`lmi_susp.cases.quarter_car`)::
 
@@ -9,7 +9,8 @@ Problem sections (the rest as in :mod:`lmi_susp.cases.quarter_car`)::
                 constraints: {susp_defl: 0.08, tire_load_ratio: 1.0, force: 2500},   # limits
                 bump: {height: 0.1, length: 5.0, speed: 12.5},  # its ∫ṙ² dt is the energy bound
                 energy: null,                                   # or an explicit E [m²/s]
-                band: [4, 8], hinf_bound: null, slack: lyapunov}   # sf_ff_hinf only
+                band: [4, 8], hinf_bound: null, slack: lyapunov,   # sf_ff_hinf only
+                measurement_noise: {susp_defl: 0.01, body_acc: 0.1}}   # of_constrained only
 
 The plant is :func:`lmi_susp.models.quarter_car_plants.constrained_velocity_plant` (w = road velocity
 [m/s], u = force [N]); its performance outputs are the weighted body acceleration (and force),
@@ -20,6 +21,12 @@ and, for ``sf_ff_hinf``, ``verification.band`` (swept peak over the band, the ex
 the loop by the KYP analysis :func:`lmi_susp.check.band_kyp.band_kyp_level` and the
 synthesis certificate:
 sweep ≤ KYP ≤ synthesis); a parameter box re-checks every Gramian bound on its corners and grid.
+
+``of_constrained`` (output feedback, :mod:`lmi_susp.lmi.of_constrained`) measures
+``y = [susp_defl + n_s·v_s, body_acc + n_a·v_a]`` [m, m/s²] with the sensor-noise inputs
+``v = [n_susp_defl, n_body_acc]`` appended to w (weights ``measurement_noise``,
+:func:`measured_plant`); the Gramian bounds are those of the whole w (noise included), the bump
+drives the road velocity alone, and the RMS is that of the road with noise-free sensors.
 """
 
 from __future__ import annotations
@@ -30,14 +37,18 @@ import control
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from ..models.quarter_car import QuarterCarParams
-from ..models.quarter_car_plants import constrained_velocity_plant
+from ..models.quarter_car import QuarterCarParams, quarter_car_velocity_input
+from ..models.quarter_car_plants import PHYSICAL_OUTPUTS, constrained_velocity_plant
+from ..plant import GeneralizedPlant
 from ..problem import parse_section
 from . import CaseModel
 
-__all__ = ["CONSTRAINED_METHODS", "build_constrained"]
+__all__ = ["CONSTRAINED_METHODS", "build_constrained", "measured_plant"]
 
-CONSTRAINED_METHODS = ("sf_constrained", "sf_ff_hinf")
+CONSTRAINED_METHODS = ("sf_constrained", "sf_ff_hinf", "of_constrained")
+#: measured outputs of the output-feedback design, and the sensor-noise inputs added to w
+MEASURED = ("susp_defl", "body_acc")
+NOISE_INPUTS = ["n_susp_defl", "n_body_acc"]
 
 
 class ConstrainedWeights(BaseModel):
@@ -46,6 +57,41 @@ class ConstrainedWeights(BaseModel):
     model_config = ConfigDict(extra="forbid")
     body_acc: float = Field(1.0, gt=0, lt=1e12)
     force: float = Field(0.0, ge=0, lt=1e12)
+
+
+def _sensors(p: QuarterCarParams):
+    """``(C2, D22)``: ``y = [susp_defl, body_acc] = C2 x + D22 f`` on
+    :func:`lmi_susp.models.quarter_car.quarter_car_velocity_input` (its outputs 1 and 0)."""
+    G = quarter_car_velocity_input(p)
+    C, D = np.asarray(G.C), np.asarray(G.D)
+    return C[[1, 0]], D[[1, 0], 1:]
+
+
+def measured_plant(P: GeneralizedPlant, p: QuarterCarParams, noise) -> GeneralizedPlant:
+    """``P`` (:func:`constrained_velocity_plant`, state feedback) with the measurements
+    ``y = [susp_defl, body_acc] + diag(noise) v`` [m, m/s²] and the noise inputs ``v`` appended to
+    w (no effect on the states or z)."""
+    C2, D22 = _sensors(p)
+    nv = len(NOISE_INPUTS)
+    return GeneralizedPlant.from_matrices(
+        P.A, np.hstack([P.B1, np.zeros((P.n, nv))]), P.B2, P.C1, C2,
+        np.hstack([P.D11, np.zeros((P.nz, nv))]), P.D12,
+        np.hstack([np.zeros((2, P.nw)), np.diag(noise)]), D22, w=P.w_names + NOISE_INPUTS,
+        u=P.u_names, z=P.z_names, y=[f"y_{n}" for n in MEASURED], states=P.state_names)
+
+
+def _physical_rms_of(p: QuarterCarParams, K, W: float) -> dict:
+    """RMS of ``PHYSICAL_OUTPUTS`` on a white-velocity road of intensity W under the dynamic
+    ``u = K(s) y`` with noise-free sensors (as :func:`physical_rms` for state feedback)."""
+    from ..check.norms import output_rms
+
+    G = quarter_car_velocity_input(p)
+    A, B, C, D = (np.asarray(M) for M in (G.A, G.B, G.C, G.D))
+    C2, D22 = _sensors(p)
+    P = GeneralizedPlant.from_matrices(A, B[:, :1], B[:, 1:], np.vstack([C[:3], np.zeros((1, 4))]),
+                                       C2, None, np.vstack([D[:3, 1:], [[1.0]]]), None, D22)
+    r = output_rms(P.close_output_feedback(K), np.array([[W]]))
+    return dict(zip(PHYSICAL_OUTPUTS, map(float, r)))
 
 
 def _subsystem(sys, names):
@@ -63,10 +109,13 @@ def build_constrained(problem, syn: dict, p: QuarterCarParams, W, box: dict, rto
     from ..registry import parse_options
 
     wts = parse_section(ConstrainedWeights, problem.weights or {}, "weights")
-    _, opts = parse_options(syn, methods, "quarter_car")
+    method, opts = parse_options(syn, methods, "quarter_car")
 
     def plant_of(q):
-        return constrained_velocity_plant(q, wts.body_acc, wts.force)
+        P = constrained_velocity_plant(q, wts.body_acc, wts.force)
+        if method.feedback == "output":
+            P = measured_plant(P, q, [opts.measurement_noise.susp_defl, opts.measurement_noise.body_acc])
+        return P
 
     plant = plant_of(p)
     limits = dict(opts.constraints)
@@ -91,6 +140,7 @@ def analyse(cm: CaseModel, design, ver: dict, opts, p, W, perf) -> dict:
     from ..check.band_kyp import band_kyp_level
     from ..check.constraints import band_hinf, check_constraints, energy_peak_bounds
     from ..check.norms import hinf_norm
+    from ..check.verify import closed_loop
     from ..models.quarter_car_plants import physical_rms
 
     limits = dict(opts.constraints)
@@ -107,7 +157,7 @@ def analyse(cm: CaseModel, design, ver: dict, opts, p, W, perf) -> dict:
     if design.info.get("hinf_gamma") is not None:
         rows.append([f"H∞ bound on {', '.join(perf)}", f"γ = {design.info['hinf_gamma']:.6g}, verified "
                      f"{ver.get('hinf_channel_norm', float('nan')):.6g}"])
-    cl = cm.plant.close_state_feedback(design.K)
+    cl = closed_loop(cm.plant, design)
     names = list(limits)
     if names:
         clc = _subsystem(cl, names)
@@ -168,12 +218,19 @@ def analyse(cm: CaseModel, design, ver: dict, opts, p, W, perf) -> dict:
     if reasons:
         ver["passed"] = False
         ver["reason"] = "; ".join(([ver["reason"]] if ver.get("reason") else []) + reasons)
+    dynamic = isinstance(design.controller, control.StateSpace)
     if W:
-        act, pas = physical_rms(p, design.K, W), physical_rms(p, None, W)
+        act = _physical_rms_of(p, design.controller, W) if dynamic else physical_rms(p, design.K, W)
+        pas = physical_rms(p, None, W)
         extras["rms"], extras["rms_passive"] = act, pas
         rows.append(["RMS on the road (passive → active)", ""])
         rows += [[f"  {k}", f"{pas[k]:.4g} → {act[k]:.4g}"] for k in act]
-    rows.append(["gain K (u = −Kx)", np.array2string(np.asarray(design.K), precision=5)])
+    if dynamic:
+        rows.append(["controller u = K(s) y", f"order {design.controller.nstates}, "
+                                              f"{design.info.get('controller_feedthrough', '')} feedthrough, "
+                                              f"y = {', '.join(cm.plant.y_names)}"])
+    else:
+        rows.append(["gain K (u = −Kx)", np.array2string(np.asarray(design.K), precision=5)])
     rows.append(["states", ", ".join(cm.plant.state_names)])
     return {"extras": extras, "rows": rows}
 
@@ -187,14 +244,16 @@ def plot_constrained(cm: CaseModel, design, opts, p, plots_dir: Path, name: str)
     import matplotlib.pyplot as plt
 
     from ..check.constraints import bump_response
+    from ..check.verify import closed_loop
 
     plots_dir = Path(plots_dir)
     plots_dir.mkdir(parents=True, exist_ok=True)
     acc = cm.plant.z_names[0]
     f = np.logspace(-1, 2, 800)
     fig, ax = plt.subplots(figsize=(6, 4))
-    for K, lab in ((np.zeros((1, 4)), "passive"), (design.K, design.method)):
-        sys = _subsystem(cm.plant.close_state_feedback(K), [acc])
+    for cl, lab in ((cm.plant.close_state_feedback(np.zeros((1, 4))), "passive"),
+                    (closed_loop(cm.plant, design), design.method)):
+        sys = _subsystem(cl, [acc])[:, 0]
         ax.loglog(f, np.abs(np.squeeze(sys(2j * np.pi * f))), label=lab)
     if design.info.get("band_hz"):
         ax.axvspan(*design.info["band_hz"], color="0.85", label="band")
@@ -209,7 +268,7 @@ def plot_constrained(cm: CaseModel, design, opts, p, plots_dir: Path, name: str)
     limits = dict(opts.constraints)
     if limits:
         names = list(limits)
-        sys = _subsystem(cm.plant.close_state_feedback(design.K), names)
+        sys = _subsystem(closed_loop(cm.plant, design), names)
         t, _, _, y = bump_response(sys, **opts.bump.model_dump())
         fig, axes = plt.subplots(len(names), 1, figsize=(6, 2.2 * len(names)), sharex=True)
         for ax, n, yi in zip(np.atleast_1d(axes), names, y):

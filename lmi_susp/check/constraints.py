@@ -142,13 +142,16 @@ def band_hinf(sys, f_lo: float, f_hi: float, points: int = 2000) -> tuple[float,
 
 
 def bump_response(sys, height: float, length: float, speed: float, points: int = 8001):
-    """``(t, w, peaks, y)``: the response of ``sys`` (input: road velocity) to the cosine bump,
-    from rest over ``max(settling_time, 2 L/V)`` on at least ``points`` samples and at least 400
-    per bump duration L/V (:func:`simulate_peaks`)."""
+    """``(t, w, peaks, y)``: the response of ``sys`` (first input: road velocity; any further
+    inputs, e.g. sensor noise, held at zero) to the cosine bump, from rest over
+    ``max(settling_time, 2 L/V)`` on at least ``points`` samples and at least 400 per bump
+    duration L/V (:func:`simulate_peaks`)."""
     T = max(settling_time(sys), 2 * length / speed)
     t = np.linspace(0.0, T, max(points, int(np.ceil(400 * T * speed / length)) + 1))
     w = bump_velocity(t, height, length, speed)
-    peaks, y = simulate_peaks(sys, t, w)
+    u = np.zeros((len(t), _abcd(sys)[1].shape[1]))
+    u[:, 0] = w
+    peaks, y = simulate_peaks(sys, t, u)
     return t, w, peaks, y
 
 
