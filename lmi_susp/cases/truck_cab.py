@@ -5,7 +5,8 @@ Problem sections::
     model:     {type: truck_cab, params: {<TruckCabParams symbols, SI, v in m/s>},
                 mount: active | parallel}          # passive cab mounts removed / kept
     road:      {type: filtered_noise, pade_order: 4, max_section_delay: 0.15, intensity_factor: 1.0}
-    weights:   {q1: 1, q2: 1, p1: 0.8e-9, p2: 0.8e-9}   # eq (11)
+    weights:   {q1: 1, q2: 1, p1: 0.8e-9, p2: 0.8e-9}   # eq (11); p: sets p1 = p2
+    verify:    {rtol: 1e-6, fixed_gain_speed: null}     # m/s: also evaluate that speed's gains
     synthesis: {method: lqr | lqr_riccati | h2_sf | sf_hinf | h2_sof, …}   (lmi_susp.registry;
                 h2_sof: algorithm gradient | ilmi, min_decay default 0.25 α v)
 
@@ -88,11 +89,24 @@ class _Road(Section):
 
 
 class Weights(Section):
-    """Eq (11) weights (paper: q1 = q2 = 1, p1 = p2 = 0.8e-9)."""
+    """Eq (11) weights (paper: q1 = q2 = 1, p1 = p2 = 0.8e-9); ``p``, when given, sets
+    p1 = p2 = p over the values of p1, p2 (Table 3's sweep variable: ``--param p=…``)."""
     q1: float = 1.0
     q2: float = 1.0
     p1: float = 0.8e-9
     p2: float = 0.8e-9
+    p: float | None = None
+
+
+#: short ``lmi-susp sweep --param`` names that are not keys of the stock problem file
+SWEEP_ALIASES = {"p": "weights.p"}
+
+
+class TruckVerify(VerifySection):
+    """``fixed_gain_speed`` [m/s]: also evaluate, at this problem's speed, the gains the same
+    method designs at that speed (LQR: by Riccati) — the design-speed gains of a speed sweep
+    (report ``fixed_gain``: ``speed``, ``a_z_w_g``, ``a_x_w_g``)."""
+    fixed_gain_speed: float | None = None
 
 
 @dataclass
@@ -123,6 +137,10 @@ def parse(problem) -> Setup:
     if road.max_section_delay <= 0 or road.intensity_factor <= 0:
         raise ProblemError("road", "max_section_delay and intensity_factor must be > 0")
     w = parse_section(Weights, problem.weights, "weights")
+    if w.p is not None:
+        if w.p <= 0:
+            raise ProblemError("weights.p", f"must be > 0, got {w.p:g}")
+        w = w.model_copy(update={"p1": w.p, "p2": w.p, "p": None})
     for k in ("q1", "q2", "p1", "p2"):
         if getattr(w, k) < 0 or (k[0] == "p" and getattr(w, k) <= 0):
             raise ProblemError(f"weights.{k}", f"must be > 0 (p) / >= 0 (q), got {getattr(w, k):g}")
@@ -337,18 +355,31 @@ def build(problem) -> CaseModel:
     """The design plant of the method; the analysis evaluates passive and active cab on the
     delayed road (RMS, ISO-weighted accelerations, cab modes, Table 2/3 comparisons)."""
     s = parse(problem)
-    rtol = parse_section(VerifySection, problem.verify, "verify").rtol
+    ver = parse_section(TruckVerify, problem.verify, "verify")
+    if ver.fixed_gain_speed is not None and not 0 < ver.fixed_gain_speed < 1e3:
+        raise ProblemError("verify.fixed_gain_speed", f"must be a speed in m/s (> 0), got {ver.fixed_gain_speed:g}")
+    rtol = ver.rtol
     plant, tm = plant_for(s)
     state = {}
-    extras = {"mount": tm.mount, "params": s.p.as_dict(), "weights": s.weights.model_dump(),
+    extras = {"mount": tm.mount, "params": s.p.as_dict(), "weights": s.weights.model_dump(exclude={"p"}),
               "road": s.road.model_dump()}
     return CaseModel(plant, s.synthesis, METHODS, extras=extras, rtol=rtol,
-                     analyse=lambda d, v: _analysis(s, tm, plant, d, state),
+                     analyse=lambda d, v: _analysis(s, tm, plant, d, state, ver.fixed_gain_speed),
                      plots=lambda d, out, name: third_octave_plots(
                          state["passive"], state["active"], out, name, "limited" if s.limited else "full"))
 
 
-def _analysis(s: Setup, tm, plant, d, state: dict) -> dict:
+def fixed_gain(s: Setup, tm, speed: float, solver: str = "clarabel") -> dict:
+    """The gains designed at ``speed`` (full state: LQR by Riccati; limited state: the problem's
+    method) evaluated on this problem's vehicle ``tm`` and road: ISO-weighted accelerations [g]."""
+    s_f = Setup(s.p.with_(v=speed), s.mount, s.road, s.weights,
+                s.synthesis if s.limited else {"method": "lqr_riccati"})
+    plant_f, d_f = design(s_f, solver)
+    ev = evaluate(tm, *gains(plant_f, d_f), s.road)
+    return {"speed": speed, "a_z_w_g": ev["weighted_g"]["a_z_w_g"], "a_x_w_g": ev["weighted_g"]["a_x_w_g"]}
+
+
+def _analysis(s: Setup, tm, plant, d, state: dict, fixed_speed: float | None = None) -> dict:
     if not d.ok:
         return {}
     tm_passive = truck_model(s.p, "passive")
@@ -376,6 +407,10 @@ def _analysis(s: Setup, tm, plant, d, state: dict) -> dict:
         rows.append(["SDP vs Riccati gain (rel)", f"{d.info['riccati_gain_rel_diff']:.2e}"])
     extras = {"rms": rms, "modes": passive["modes"] + active["modes"], "table2": table2,
               "rms_check": active["rms_check"], **extras_k}
+    if fixed_speed is not None:
+        extras["fixed_gain"] = fixed_gain(s, tm, fixed_speed)
+        rows.append([f"gains of {fixed_speed:g} m/s: weighted RMS a_z, a_x [g]",
+                     f"{extras['fixed_gain']['a_z_w_g']:.4f}, {extras['fixed_gain']['a_x_w_g']:.4f}"])
     return {"extras": extras, "rows": rows}
 
 

@@ -216,6 +216,8 @@ def _analysis(ctx, design, verification, runs: list) -> dict:
         rows.append(["γ* / γ_Riccati − 1", f"{rel:.2e}"])
     comp = comparison(ctx, design)
     extras["comparison"] = comp
+    # the former vss.sweep columns: ‖T_zw‖∞ of the weighted plant, passive and paper gains
+    extras["passive_hinf"], extras["paper_hinf"] = comp[0]["hinf_weighted"], comp[1]["hinf_weighted"]
     ours = comp[-1] if design.ok else None
     if ours:
         extras["rms"] = {k: ours[k] for k in RMS_SIGNALS}

@@ -4,8 +4,9 @@ A path names a key of the problem file as written: ``model.params.m``, ``weights
 ``synthesis.backoff``, ``road.speed``; a whole-number segment indexes a list
 (``model.uncertain.m.1``). A name without a dot is an alias, resolved against the problem
 mapping: the one section among :data:`ALIAS_SECTIONS` (or the top level) that already holds that
-key, or a top-level field (``solver``); when none does, ``model.params.<name>`` (the paper's symbols, which a problem file may
-leave at their defaults). A name found in two sections is ambiguous and must be written in full.
+key, or a top-level field (``solver``); when none does, the case's own alias (``SWEEP_ALIASES`` of
+its module: the truck's ``p`` is ``weights.p``), else ``model.params.<name>`` (the paper's symbols,
+which a problem file may leave at their defaults). A name found in two sections is ambiguous and must be written in full.
 
 Several parameters make a cartesian grid (the first one varies slowest, as
 :func:`itertools.product`); ``zip=True`` pairs them instead (equal lengths required).
@@ -74,7 +75,19 @@ def resolve_path(raw: dict, name: str) -> str:
     if len(hits) > 1:
         raise ProblemError(f"--param {name}", f"ambiguous short name: found as {' and '.join(hits)}; "
                                               "write the full path")
-    return hits[0] if hits else f"model.params.{name}"
+    return hits[0] if hits else _case_aliases(raw).get(name, f"model.params.{name}")
+
+
+def _case_aliases(raw: dict) -> dict:
+    """``SWEEP_ALIASES`` of the problem's case module (short names of keys a problem file may
+    omit, e.g. the truck's ``p`` = ``weights.p``); empty for an unknown model type."""
+    from ..cases import case_module
+
+    mtype = raw.get("model", {}).get("type") if isinstance(raw.get("model"), dict) else None
+    try:
+        return dict(getattr(case_module(mtype), "SWEEP_ALIASES", {})) if mtype else {}
+    except KeyError:  # an unknown type is reported by the problem's own validation
+        return {}
 
 
 def set_path(raw: dict, path: str, value) -> None:
