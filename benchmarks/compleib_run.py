@@ -2,8 +2,13 @@
 
 Usage::
 
-    python benchmarks/compleib_run.py [--max-nx 24] [--only AC4,HE2] [--out docs/compleib_results.md]
+    python benchmarks/compleib_run.py [--max-nx 60] [--timeout 600] [--only AC4,HE2]
+                                      [--out docs/compleib_results.md] [--json rows.json]
                                       [--workers N | --scheduler tcp://HOST:PORT]
+
+Each plant runs in its own Python process (``--child``) with a wall-clock timeout, so that one
+slow plant cannot stall the batch: a plant that does not finish is reported as
+``timeout after N s``, a crash of the child as ``solver error``.
 
 With ``--workers``/``--scheduler`` the plants run as Dask tasks (:mod:`lmi_susp.sweeps.execute`,
 the engine of ``lmi-susp sweep``); the table keeps the plant order.
@@ -19,13 +24,15 @@ LMI re-evaluation) and classify:
   ``above``: γ*_LMI > γ_SLICOT (1 + 1e-4) (the LMI lost accuracy);
 - ``infimal``: the X, Y bound ρ is active, i.e. the optimum is not attained (rank-deficient D12 /
   D21 or j-axis zeros) and γ* is the infimal γ approached within the bound;
-- ``skipped``: nx above the dense-SDP size cutoff; ``failed`` / ``infeasible`` with the reason.
+- ``not run``: nx above ``--max-nx`` (the issue asks for nx ≤ 60); ``failed`` / ``infeasible``
+  with the reason; ``timeout after N s``; ``solver error`` (the child process died).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -62,13 +69,9 @@ def compleib_plant(d: dict) -> GeneralizedPlant:
 
 
 def run_one(name: str, d: dict, ref: dict, max_nx: int, solver: str = "clarabel") -> dict:
-    row = {"plant": name, "nx": d["nx"], "nw": d["nw"], "nu": d["nu"], "nz": d["nz"], "ny": d["ny"],
-           "slicot_gamma": ref.get("hinfsyn_gamma"),
-           "assumptions_hold": bool(ref.get("assumptions", {}).get("all_hold"))}
+    row = _head(name, d, ref)
     if d["nx"] > max_nx:
-        row.update(status="skipped", note=f"nx={d['nx']} too large for a dense SDP in the time budget "
-                                          f"(cutoff nx ≤ {max_nx}; nx = 20 already takes 1–2 min, "
-                                          "interior-point cost grows ~nx⁶)")
+        row.update(status="not run", note=f"nx = {d['nx']} > {max_nx} (outside the range asked for)")
         return row
     P = compleib_plant(d)
     t0 = time.perf_counter()
@@ -108,6 +111,32 @@ def run_one(name: str, d: dict, ref: dict, max_nx: int, solver: str = "clarabel"
         row["vs_slicot"] = "match" if abs(rel) <= 1e-4 else ("beats" if rel < 0 else "above")
     row.update(status=status, note=note)
     return row
+
+
+def _head(name: str, d: dict, ref: dict) -> dict:
+    return {"plant": name, "nx": d["nx"], "nw": d["nw"], "nu": d["nu"], "nz": d["nz"], "ny": d["ny"],
+            "slicot_gamma": ref.get("hinfsyn_gamma"),
+            "assumptions_hold": bool(ref.get("assumptions", {}).get("all_hold"))}
+
+
+def run_isolated(name: str, max_nx: int, timeout: float, solver: str = "clarabel") -> dict:
+    """:func:`run_one` for plant ``name`` in a child process, killed after ``timeout`` s."""
+    d, ref = load_plants()[name], load_refs().get(name, {})
+    if d["nx"] > max_nx:
+        return run_one(name, d, ref, max_nx, solver)
+    cmd = [sys.executable, __file__, "--child", name, "--max-nx", str(max_nx), "--solver", solver]
+    t0 = time.perf_counter()
+    try:
+        out = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return {**_head(name, d, ref), "status": f"timeout after {timeout:g} s",
+                "time_s": time.perf_counter() - t0, "note": "no result within the per-plant budget"}
+    lines = [ln for ln in out.stdout.splitlines() if ln.startswith("{")]
+    if out.returncode != 0 or not lines:
+        tail = (out.stderr.strip().splitlines() or ["(no output)"])[-1][:160]
+        return {**_head(name, d, ref), "status": "solver error", "time_s": time.perf_counter() - t0,
+                "note": f"child exit {out.returncode}: {tail}"}
+    return json.loads(lines[-1])
 
 
 NOTES = """
@@ -155,8 +184,11 @@ def write_markdown(rows: list[dict], out: Path, total_s: float) -> None:
         f"{sum('inaccurate' in r['status'] for r in solved)} with an uncertified γ* from an 'inaccurate' stop);",
         f"- with a SLICOT reference: {len(with_ref)}; match within 1e-4: {n_match}; LMI lower: {n_beat}; "
         f"LMI higher: {n_above};",
-        f"- skipped: {sum(r['status'] == 'skipped' for r in rows)}; failed (no verified controller): "
-        f"{sum(r['status'] == 'failed' for r in rows)}; infeasible: {sum(r['status'] == 'infeasible' for r in rows)};",
+        f"- failed (no verified controller): {sum(r['status'] == 'failed' for r in rows)}; infeasible: "
+        f"{sum(r['status'] == 'infeasible' for r in rows)}; timeout: "
+        f"{sum(r['status'].startswith('timeout') for r in rows)}; solver error: "
+        f"{sum(r['status'] == 'solver error' for r in rows)}; not run (nx > max): "
+        f"{sum(r['status'] == 'not run' for r in rows)};",
         f"- time per solved plant: median {np.median(times):.2f} s, max {max(times):.1f} s; total run {total_s:.0f} s"
         if times else "- no plant solved",
         "",
@@ -176,7 +208,10 @@ def write_markdown(rows: list[dict], out: Path, total_s: float) -> None:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--max-nx", type=int, default=24)
+    ap.add_argument("--max-nx", type=int, default=60)
+    ap.add_argument("--timeout", type=float, default=600.0, help="wall-clock seconds per plant")
+    ap.add_argument("--solver", default="clarabel")
+    ap.add_argument("--child", default=None, help=argparse.SUPPRESS)
     ap.add_argument("--only", default="", help="comma-separated plant names")
     ap.add_argument("--out", default=str(ROOT / "docs" / "compleib_results.md"))
     ap.add_argument("--json", default=None, help="also write the rows as JSON")
@@ -184,6 +219,10 @@ def main(argv=None) -> int:
     ap.add_argument("--scheduler", default=None, help="run on this Dask scheduler (tcp://HOST:PORT)")
     args = ap.parse_args(argv)
     plants, refs = load_plants(), load_refs()
+    if args.child:
+        row = run_one(args.child, plants[args.child], refs.get(args.child, {}), args.max_nx, args.solver)
+        print(json.dumps(row, default=float), flush=True)
+        return 0
     names = [n for n in args.only.split(",") if n] or sorted(plants, key=lambda n: (plants[n]["nx"], n))
     rows, t0 = [None] * len(names), time.perf_counter()
 
@@ -193,7 +232,7 @@ def main(argv=None) -> int:
               f"‖T‖={_f(r.get('verified_norm'))} ref={_f(r.get('slicot_gamma'))} "
               f"t={_f(r.get('time_s'), '{:.1f}')} {r.get('note', '')}", flush=True)
 
-    execute(run_one, [(n, plants[n], refs.get(n, {}), args.max_nx) for n in names], done,
+    execute(run_isolated, [(n, args.max_nx, args.timeout, args.solver) for n in names], done,
             workers=args.workers, scheduler=args.scheduler)
     total = time.perf_counter() - t0
     write_markdown(rows, Path(args.out), total)

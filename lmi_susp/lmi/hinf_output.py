@@ -34,6 +34,13 @@ Method (what :func:`hinf_output_feedback` does):
 0. PBH test: an unstable mode unreachable from u or invisible in y → ``"infeasible"`` at once.
 1. ``D22 ≠ 0`` is removed by the loop shift ``y₀ = y − D22 u``; the controller ``K₀`` designed for
    the ``D22 = 0`` plant is mapped back by ``K = K₀ (I + D22 K₀)⁻¹`` (rejected if ill-posed).
+2a. Where SLICOT's assumptions hold (``scaling="auto"``, Clarabel, formulation not ``"sgc"``),
+   the scaling is decided from the plant before any SDP (:func:`_riccati_start`): Gramian
+   balancing, z, w normalised by the sb10ad γ bracket (:func:`riccati_bracket`), and the state
+   coordinates that balance the X, Y the two Riccati equations predict (:func:`riccati_xy`);
+   one projected min-γ solve there, then at ``γ_b`` a projected max-margin solve whose SGC
+   controller variables follow in closed form (:func:`explicit_sgc`, projection lemma) — two
+   SDPs in X, Y only, no SGC program. If any step fails, the ladder below takes over.
 2. The plant is balanced with :func:`lmi_susp.plant.scale` (Gramian balancing, diagonal fallback)
    and z, w are multiplied by ``1/√γ̃ₐ`` from a first solve so that the optimum is ≈ 1, then
    re-solved in the coordinates that balance the solution's X and Y (:func:`_balance_xy`); the
@@ -164,7 +171,7 @@ def _kernel(M) -> np.ndarray:
     return Vt[r:].T
 
 
-def build_projected(plant: GeneralizedPlant, *, eps: float = 1e-7, rho: float = 1e6):
+def build_projected(plant: GeneralizedPlant, gamma=None, *, eps: float = 1e-7, rho: float = 1e6):
     r"""cvxpy problem ``min γ`` of the projected H∞ LMIs (Gahinet & Apkarian 1994, Thm 4.3), in
     ``X = Xᵀ`` and ``Y = Yᵀ`` only (the controller variables are eliminated), ``D22 = 0``:
 
@@ -179,6 +186,8 @@ def build_projected(plant: GeneralizedPlant, *, eps: float = 1e-7, rho: float = 
     ``𝒩_X = diag(ker[C2, D21], I)``. ``X``, ``Y`` and the optimal γ are those of the SGC form of
     :func:`build_lmis` (same ``X = P₁₁``, ``Y = (P⁻¹)₁₁``), at a fraction of its size: variables
     ``n(n+1) + 1`` instead of ``≈ 2n²``, cones of order ``≈ n`` instead of ``2n + n_w + n_z``.
+    ``gamma=γ_b`` instead maximises a common margin ``t ≤ 1`` of the three LMIs at that level
+    (``⪯ −tI``), the interior point :func:`explicit_sgc` needs.
     Returns ``(problem, variables)`` as :func:`build_lmis` (``Linf`` holds the two projected
     matrices as a dict).
     """
@@ -188,7 +197,7 @@ def build_projected(plant: GeneralizedPlant, *, eps: float = 1e-7, rho: float = 
     A, B1, C1, D11 = plant.A, plant.B1, plant.C1, plant.D11
     X = cp.Variable((n, n), symmetric=True, name="X")
     Y = cp.Variable((n, n), symmetric=True, name="Y")
-    g = cp.Variable(name="gamma")
+    g = cp.Variable(name="gamma") if gamma is None else cp.Constant(float(gamma))
     NY = _kernel(np.hstack([plant.B2.T, plant.D12.T]))
     NX = _kernel(np.hstack([plant.C2, plant.D21]))
     LY = cp.bmat([[A @ Y + Y @ A.T, Y @ C1.T, B1], [C1 @ Y, -g * np.eye(nz), D11],
@@ -200,10 +209,77 @@ def build_projected(plant: GeneralizedPlant, *, eps: float = 1e-7, rho: float = 
     PY, PX = sym(TY.T @ LY @ TY), sym(TX.T @ LX @ TX)
     In = np.eye(n)
     Lxy = sym(-cp.bmat([[Y, In], [In, X]]))
-    cons = [PY << -eps * np.eye(PY.shape[0]), PX << -eps * np.eye(PX.shape[0]),
-            Lxy << -eps * np.eye(2 * n), g >= 0, X << rho * In, Y << rho * In]
     v = dict(X=X, Y=Y, gamma=g, Linf={"projected_Y": PY, "projected_X": PX}, Lxy=Lxy)
-    return cp.Problem(cp.Minimize(g), cons), v
+    bounds = [X << rho * In, Y << rho * In]
+    if gamma is None:
+        cons = [PY << -eps * np.eye(PY.shape[0]), PX << -eps * np.eye(PX.shape[0]),
+                Lxy << -eps * np.eye(2 * n), g >= 0] + bounds
+        return cp.Problem(cp.Minimize(g), cons), v
+    t = cp.Variable(name="t")
+    v["t"] = t
+    cons = [PY << -t * np.eye(PY.shape[0]), PX << -t * np.eye(PX.shape[0]),
+            Lxy << -t * np.eye(2 * n), t <= 1.0] + bounds
+    return cp.Problem(cp.Maximize(t), cons), v
+
+
+def sgc_parts(plant: GeneralizedPlant, X, Y, gamma: float):
+    """``(Ψ, U, V)`` with the SGC matrix ``L∞`` of :func:`build_lmis` at fixed ``X, Y, γ`` written
+    as ``L∞ = Ψ + UᵀΩV + VᵀΩᵀU`` in ``Ω = [[Â, B̂], [Ĉ, D̂]]`` (``D22 = 0``):
+
+    ``𝒜 = [[AY, A], [0, XA]] + B̃ΩC̃``, ``ℬ = [B1; XB1] + B̃ΩD̃21``, ``𝒞 = [C1Y, C1] + D̃12ΩC̃``,
+    ``𝒟 = D11 + D̃12ΩD̃21`` with ``B̃ = [[0, B2], [I, 0]]``, ``C̃ = [[I, 0], [0, C2]]``,
+    ``D̃12 = [0, D12]``, ``D̃21 = [0; D21]``; hence ``U = [B̃ᵀ, 0, D̃12ᵀ]``, ``V = [C̃, D̃21, 0]``.
+    Unlike the closed-loop form, ``U`` and ``V`` hold plant data only (no X, Y).
+    """
+    n, nw, nu, nz, ny = plant.n, plant.nw, plant.nu, plant.nz, plant.ny
+    A, B1, B2, C1, C2 = plant.A, plant.B1, plant.B2, plant.C1, plant.C2
+    Z = np.zeros
+    AA = np.block([[A @ Y, A], [Z((n, n)), X @ A]])
+    BB = np.vstack([B1, X @ B1])
+    CC = np.hstack([C1 @ Y, C1])
+    Psi = np.block([[AA + AA.T, BB, CC.T], [BB.T, -gamma * np.eye(nw), plant.D11.T],
+                    [CC, plant.D11, -gamma * np.eye(nz)]])
+    Bt = np.block([[Z((n, n)), B2], [np.eye(n), Z((n, nu))]])
+    Ct = np.block([[np.eye(n), Z((n, n))], [Z((ny, n)), C2]])
+    D12t = np.hstack([Z((nz, n)), plant.D12])
+    D21t = np.vstack([Z((n, nw)), plant.D21])
+    U = np.hstack([Bt.T, Z((n + nu, nw)), D12t.T])
+    V = np.hstack([Ct, D21t, Z((n + ny, nz))])
+    return sym(Psi), U, V
+
+
+def explicit_sgc(plant: GeneralizedPlant, X, Y, gamma: float):
+    """SGC controller variables ``(Â, B̂, Ĉ, D̂)`` for a strictly feasible ``(X, Y)`` of the
+    projected LMIs at ``γ``, in closed form instead of a second SDP.
+
+    ``L∞ = Ψ + UᵀΩV + VᵀΩᵀU ≺ 0`` (:func:`sgc_parts`) is solved by the projection lemma's explicit
+    parametrisation (Iwasaki & Skelton, Automatica 30(8), 1994, Thm 2; Skelton, Iwasaki &
+    Grigoriadis 1998, Thm 2.3.12, with ``R = μ⁻¹I`` and ``L = 0``):
+    ``Ω = −μ U Φ Vᵀ (V Φ Vᵀ)⁻¹``, ``Φ = (μ UᵀU − Ψ)⁻¹ ≻ 0``, which exists for μ large enough
+    exactly when the two projected LMIs hold (their restrictions of Ψ to ker U and ker V).
+    μ is scanned over decades above ``‖Ψ‖/‖U‖²`` and the Ω whose ``L∞`` is most negative relative
+    to its norm is kept. Returns ``(Â, B̂, Ĉ, D̂)`` and that ``L∞``, or ``None``.
+    """
+    n, nu = plant.n, plant.nu
+    Psi, U, V = sgc_parts(plant, X, Y, gamma)
+    mu0 = max(np.linalg.norm(Psi, 2), 1e-300) / np.linalg.norm(U, 2) ** 2
+    best = None
+    for k in range(-2, 14):
+        mu = mu0 * 10.0 ** k
+        try:
+            Lc = np.linalg.cholesky(sym(mu * U.T @ U - Psi))
+        except np.linalg.LinAlgError:
+            continue
+        PhiV = np.linalg.solve(Lc.T, np.linalg.solve(Lc, V.T))     # Φ Vᵀ
+        Om = -mu * U @ PhiV @ np.linalg.inv(sym(V @ PhiV))
+        L = sym(Psi + U.T @ Om @ V + V.T @ Om.T @ U)
+        score = np.linalg.eigvalsh(L).max() / max(1.0, np.linalg.norm(L, 2))
+        if best is None or score < best[0]:
+            best = (score, Om, L)
+    if best is None:
+        return None
+    _, Om, L = best
+    return (Om[:n, :n], Om[:n, n:], Om[n:n + nu, :n], Om[n:n + nu, n:]), L
 
 
 def _scale_zw(plant: GeneralizedPlant, c: float) -> GeneralizedPlant:
@@ -241,19 +317,76 @@ def _eval(expr):
     return sym(np.asarray(expr.value, float))
 
 
-def _balance_xy(sp: GeneralizedPlant, v, max_cond: float = 1e6) -> GeneralizedPlant | None:
-    """State coordinates in which the min-γ solution has ``Y = X = Σ`` (diagonal), or None.
-
-    With ``Y = L_c L_cᵀ``, ``X = L_o L_oᵀ``, ``L_oᵀ L_c = U Σ Vᵀ``: ``T = L_c V Σ^{-1/2}`` gives
-    ``T⁻¹ Y T⁻ᵀ = Tᵀ X T = Σ`` (x = T x̃; Y transforms like a Gramian, X like its dual). Re-solving
-    there balances the two halves of the coupling ``[[Y, I], [I, X]]``, which is singular at the
-    optimum, which brings the solver closer to γ*.
+def riccati_bracket(plant: GeneralizedPlant, rtol: float = 1e-4, max_calls: int = 80):
+    """Upper end of a γ bracket of the output-feedback optimum from SLICOT ``sb10ad`` (the
+    Glover–Doyle conditions: stabilising X∞ ⪰ 0, Y∞ ⪰ 0, ρ(X∞Y∞) < γ²), bisected to ``rtol``;
+    ``None`` where sb10ad admits no level (its rank assumptions fail: a singular problem).
+    Only a starting point for the LMI (scaling and coordinates), never a certificate.
     """
-    if v["X"].value is None or v["Y"].value is None:
-        return None
+    from ..check.slicot import sb10ad_at
+
+    calls = 0
+
+    def ok(g):
+        nonlocal calls
+        calls += 1
+        return sb10ad_at(plant, g) is not None
+
+    hi = 1.0
+    while not ok(hi):
+        hi *= 8.0
+        if calls >= 20:
+            return None
+    lo = hi / 8.0
+    while ok(lo) and calls < 40:
+        hi, lo = lo, lo / 8.0
+    while hi - lo > rtol * hi and calls < max_calls:
+        mid = 0.5 * (lo + hi)
+        if ok(mid):
+            hi = mid
+        else:
+            lo = mid
+    return hi
+
+
+def riccati_xy(plant: GeneralizedPlant, gamma: float):
+    """The LMI solution the Riccati equations predict at ``γ`` (above the optimum):
+    ``X ≈ γ Y∞⁻¹``, ``Y ≈ γ X∞⁻¹`` with the stabilising solutions of (Zhou, Doyle & Glover 1996,
+    Sec. 17.2 in the general form with ``R = D₁•ᵀD₁• − diag(γ²I, 0)``)
+
+    ``AᵀX∞ + X∞A − (X∞B + C1ᵀD₁•) R⁻¹ (BᵀX∞ + D₁•ᵀC1) + C1ᵀC1 = 0``, ``B = [B1 B2]``,
+    ``D₁• = [D11 D12]``, and the dual one for ``Y∞`` (``C = [C1; C2]``, ``D•₁ = [D11; D21]``).
+    This is the projected LMI of :func:`build_projected` at equality (divide its Schur complement
+    by γ). Returns ``(X, Y)`` or ``None`` when a solution is missing or not positive definite.
+    """
+    import scipy.linalg
+
+    A, B1, B2, C1, C2 = plant.A, plant.B1, plant.B2, plant.C1, plant.C2
+    D11, D12, D21 = plant.D11, plant.D12, plant.D21
+    nw, nu, nz, ny = plant.nw, plant.nu, plant.nz, plant.ny
+    D1 = np.hstack([D11, D12])
+    R = D1.T @ D1 - np.diag(np.r_[np.full(nw, gamma ** 2), np.zeros(nu)])
+    Dc = np.vstack([D11, D21])
+    Rt = Dc @ Dc.T - np.diag(np.r_[np.full(nz, gamma ** 2), np.zeros(ny)])
     try:
-        Lo = np.linalg.cholesky(_eval(v["X"]))
-        Lc = np.linalg.cholesky(_eval(v["Y"]))
+        Xi = scipy.linalg.solve_continuous_are(A, np.hstack([B1, B2]), C1.T @ C1, R, s=C1.T @ D1)
+        Yi = scipy.linalg.solve_continuous_are(A.T, np.vstack([C1, C2]).T, B1 @ B1.T, Rt,
+                                               s=B1 @ Dc.T)
+    except (np.linalg.LinAlgError, ValueError):
+        return None
+    Xi, Yi = sym(Xi), sym(Yi)
+    if not (np.all(np.isfinite(Xi)) and np.all(np.isfinite(Yi))):
+        return None
+    if min(np.linalg.eigvalsh(Xi).min(), np.linalg.eigvalsh(Yi).min()) <= 0:
+        return None
+    return sym(gamma * np.linalg.inv(Yi)), sym(gamma * np.linalg.inv(Xi))
+
+
+def _balance_from(sp: GeneralizedPlant, X, Y, max_cond: float = 1e6) -> GeneralizedPlant | None:
+    """``sp`` in the coordinates where ``Y = X = Σ`` (see :func:`_balance_xy`), or None."""
+    try:
+        Lo = np.linalg.cholesky(X)
+        Lc = np.linalg.cholesky(Y)
     except np.linalg.LinAlgError:
         return None
     U, sv, Vt = np.linalg.svd(Lo.T @ Lc)
@@ -266,6 +399,19 @@ def _balance_xy(sp: GeneralizedPlant, v, max_cond: float = 1e6) -> GeneralizedPl
     return GeneralizedPlant.from_matrices(
         Ti @ sp.A @ T, Ti @ sp.B1, Ti @ sp.B2, sp.C1 @ T, sp.C2 @ T, sp.D11, sp.D12, sp.D21, None,
         w=sp.w_names, u=sp.u_names, z=sp.z_names, y=sp.y_names, states=sp.state_names)
+
+
+def _balance_xy(sp: GeneralizedPlant, v, max_cond: float = 1e6) -> GeneralizedPlant | None:
+    """State coordinates in which the min-γ solution has ``Y = X = Σ`` (diagonal), or None.
+
+    With ``Y = L_c L_cᵀ``, ``X = L_o L_oᵀ``, ``L_oᵀ L_c = U Σ Vᵀ``: ``T = L_c V Σ^{-1/2}`` gives
+    ``T⁻¹ Y T⁻ᵀ = Tᵀ X T = Σ`` (x = T x̃; Y transforms like a Gramian, X like its dual). Re-solving
+    there balances the two halves of the coupling ``[[Y, I], [I, X]]``, which is singular at the
+    optimum, which brings the solver closer to γ*.
+    """
+    if v["X"].value is None or v["Y"].value is None:
+        return None
+    return _balance_from(sp, _eval(v["X"]), _eval(v["Y"]), max_cond)
 
 
 def _phase1(sp: GeneralizedPlant, solver: str, eps: float, rho: float, normalise: bool,
@@ -345,7 +491,18 @@ def _phase2(sp: GeneralizedPlant, gs_b: float, solver: str, eps: float, rho: flo
                                    f"{'n/a' if v['t'].value is None else format(float(v['t'].value), '.2g')}"
     X, Y = _eval(v["X"]), _eval(v["Y"])
     Ah, Bh, Ch, Dh = (np.asarray(v[k].value, float).reshape(v[k].shape) for k in ("Ah", "Bh", "Ch", "Dh"))
-    (Ak, Bk, Ck, Dk), (M, N) = reconstruct(sp, X, Y, Ah, Bh, Ch, Dh)
+    info["margin_t"] = float(v["t"].value)
+    K0s, lmis, info2, msg = _certify(sp, X, Y, (Ah, Bh, Ch, Dh), gs_b,
+                                     {"hinf_sgc": _eval(v["Linf"]), "xy_coupling": _eval(v["Lxy"])})
+    info.update(info2)
+    return K0s, lmis, info, si, msg
+
+
+def _certify(sp: GeneralizedPlant, X, Y, sgc_vars, gs_b: float, lmis: dict):
+    """Controller from the SGC variables (:func:`reconstruct`) and its closed-loop certificate:
+    Hurwitz (:func:`lmi_susp.check.verify.hurwitz`) and the bounded-real matrix at ``γ_b`` with
+    ``P = Π₂ Π₁⁻¹`` ⪯ 0 (relative tolerance 1e-7). Returns ``(K̃ or None, lmis, info, message)``."""
+    (Ak, Bk, Ck, Dk), (M, N) = reconstruct(sp, X, Y, *sgc_vars)
     K0s = control.ss(Ak, Bk, Ck, Dk)
     cl = sp.close_output_feedback(K0s)
     n = sp.n
@@ -354,11 +511,9 @@ def _phase2(sp: GeneralizedPlant, gs_b: float, solver: str, eps: float, rho: flo
     Pcl = sym(np.linalg.solve(Pi1.T, Pi2.T).T)
     Acl, Bcl, Ccl, Dcl = (np.asarray(m, float) for m in (cl.A, cl.B, cl.C, cl.D))
     L_cl = brl_matrix(Acl, Bcl, Ccl, Dcl, Pcl, gs_b)
-    lmis = {"hinf_sgc": _eval(v["Linf"]), "xy_coupling": _eval(v["Lxy"]),
-            "closed_loop_brl": L_cl, "closed_loop_P": -Pcl}
+    lmis = {**lmis, "closed_loop_brl": L_cl, "closed_loop_P": -Pcl}
     poles = np.linalg.eigvals(Acl)
-    info.update({
-        "margin_t": float(v["t"].value),
+    info = {
         "cond_I_minus_XY": float(np.linalg.cond(np.eye(n) - X @ Y)),
         "cond_M": float(np.linalg.cond(M)), "cond_N": float(np.linalg.cond(N)),
         "cond_P": float(np.linalg.cond(Pcl)),
@@ -366,15 +521,89 @@ def _phase2(sp: GeneralizedPlant, gs_b: float, solver: str, eps: float, rho: flo
         "controller_max_abs_eig": float(np.max(np.abs(np.linalg.eigvals(Ak)))) if n else 0.0,
         "closed_loop_max_real_pole": float(poles.real.max()),
         "closed_loop_brl_max_eig": float(np.linalg.eigvalsh(L_cl).max()),
-    })
+    }
     # no unverified gain: stable closed loop and a BRL certificate at γ_b (relative tolerance)
     # stability by the same per-eigenvalue error bound as lmi_susp.check.verify (hurwitz)
     brl_tol = 1e-7 * max(1.0, np.linalg.norm(L_cl, 2))
     if not hurwitz(Acl)[0] or info["closed_loop_brl_max_eig"] > brl_tol:
-        return None, lmis, info, si, ("reconstructed controller failed its closed-loop certificate "
-                                      f"(max Re pole {poles.real.max():.3g}, BRL max eig "
-                                      f"{info['closed_loop_brl_max_eig']:.3g})")
-    return K0s, lmis, info, si, ""
+        return None, lmis, info, ("reconstructed controller failed its closed-loop certificate "
+                                  f"(max Re pole {poles.real.max():.3g}, BRL max eig "
+                                  f"{info['closed_loop_brl_max_eig']:.3g})")
+    return K0s, lmis, info, ""
+
+
+def _phase2_projected(sp: GeneralizedPlant, gs_b: float, solver: str, eps: float, rho: float):
+    """As :func:`_phase2` with the projected program instead of the SGC one: the max-margin
+    ``(X, Y)`` of the projected LMIs at ``γ_b`` (:func:`build_projected`), the SGC controller
+    variables in closed form (:func:`explicit_sgc`), then the same reconstruction and closed-loop
+    certificate (:func:`_certify`)."""
+    prob, v = build_projected(sp, gs_b, eps=eps, rho=rho)
+    si = _solve(prob, solver)
+    info = {"phase2_status": si.status, "phase2_form": "projected + explicit SGC variables"}
+    t = v["t"].value
+    if si.status not in SOLVED or t is None or float(t) <= 0:
+        return None, {}, info, si, (f"projected margin LMI at γ_b: status {si.status!r}, margin "
+                                    f"{'n/a' if t is None else format(float(t), '.2g')}")
+    info["margin_t"] = float(t)
+    X, Y = _eval(v["X"]), _eval(v["Y"])
+    r = explicit_sgc(sp, X, Y, gs_b)
+    if r is None:
+        return None, {}, info, si, "explicit SGC variables: no admissible μ"
+    Om, L = r
+    lmis = {k: _eval(e) for k, e in v["Linf"].items()}
+    lmis.update({"hinf_sgc": L, "xy_coupling": _eval(v["Lxy"])})
+    K0s, lmis, info2, msg = _certify(sp, X, Y, Om, gs_b, lmis)
+    info.update(info2)
+    return K0s, lmis, info, si, msg
+
+
+#: X, Y bound of the Riccati-started path (γ-normalised, X/Y-balanced coordinates, where the
+#: Riccati prediction of X = Y = Σ has Σ ≥ 1): ρ = 1e6 there made Clarabel stop with a numerical
+#: error at the singular optimum on the bench plants; the bound is accepted only where it does not
+#: move γ* above the Riccati bracket (see :func:`_riccati_start`).
+RHO_RICCATI = 1e3
+
+
+def _riccati_start(plant0: GeneralizedPlant, solver: str, eps: float):
+    """Scaling decided from the plant before any SDP, for plants where SLICOT's assumptions hold:
+    Gramian balancing, γ-normalisation by the sb10ad bracket :func:`riccati_bracket`, and the
+    coordinates that balance the X, Y the Riccati equations predict (:func:`riccati_xy`,
+    :func:`_balance_from`); then one projected min-γ solve there (:func:`build_projected`).
+
+    Returns ``(candidate or None, attempts, solves, info)``; ``None`` when the bracket or the
+    Riccati solutions do not exist, the solve gives no γ, or the X, Y bound moved γ* more than
+    1e-4 above the bracket (the scaling ladder then takes over).
+    """
+    sp, S = scale(plant0, "auto")
+    info, attempts, solves = {}, [], []
+    gh = riccati_bracket(sp)
+    if gh is None:
+        return None, ["[riccati] sb10ad admits no γ: no bracket"], solves, info
+    cz = 1.0 / gh
+    spn = _scale_zw(sp, np.sqrt(cz))
+    xy = riccati_xy(spn, 1.001)
+    sp2 = _balance_from(spn, *xy) if xy is not None else None
+    if sp2 is None:
+        return None, ["[riccati] no positive definite Riccati X, Y to balance"], solves, info
+    info["gamma_bracket"] = S.unscale_gamma(gh)
+    prob, v = build_projected(sp2, eps=eps, rho=RHO_RICCATI)
+    si = _solve(prob, solver)
+    solves.append(si)
+    attempts.append(f"[riccati-balanced, ρ={RHO_RICCATI:g}] min γ (projected): {si.status}")
+    g = v["gamma"].value
+    if si.status not in SOLVED or g is None:
+        return None, attempts, solves, info
+    gs = float(g)
+    touched = bool(max(np.linalg.eigvalsh(_eval(v["X"])).max(),
+                       np.linalg.eigvalsh(_eval(v["Y"])).max()) > 0.5 * RHO_RICCATI)
+    info["gamma_opt_vs_bracket"] = gs - 1.0
+    if touched and gs > 1.0 + 1e-4:
+        attempts.append(f"[riccati] X, Y bound active and γ* {gs - 1:+.1e} above the bracket")
+        return None, attempts, solves, info
+    info["xy_bound_touched"] = touched
+    return ({"gs": gs, "cz": cz, "plant": sp2, "S": S, "bound": False, "rho": RHO_RICCATI,
+             "certified": si.status == OPTIMAL, "clean": True, "gamma": S.unscale_gamma(gs / cz),
+             "projected": True}, attempts, solves, info)
 
 
 def hinf_output_feedback(P, *, nu: int | None = None, ny: int | None = None,
@@ -468,14 +697,46 @@ def hinf_output_feedback(P, *, nu: int | None = None, ny: int | None = None,
                       message=f"no stabilising controller exists: {defect} (PBH test)")
     t0 = time.perf_counter()
 
-    # phase 1: min γ, over the scaling ladder
+    tried, solves, attempts, cands = set(), [], [], []
+
+    def reconstruct_first(order):
+        """Phase 2 on each candidate in turn (back-off escalated); the first certified one."""
+        for c in order:
+            b = backoff
+            while True:
+                forms = (("projected", _phase2_projected), ("sgc", _phase2)) if c.get("projected") \
+                    else (("sgc", _phase2),)
+                for form, fn in forms:
+                    K0s, lmis, info2, si2, msg = fn(c["plant"], (1.0 + b) * c["gs"], solver, eps, c["rho"])
+                    solves.append(si2)
+                    attempts.append(f"[{c['S'].method}, ρ={c['rho']:g}] reconstruct ({form}) at "
+                                    f"(1+{b:g})γ*: {si2.status}" + (f" ({msg})" if msg else ""))
+                    if K0s is not None:
+                        return c, b, K0s, lmis, info2, msg
+                if b * 10 > max_backoff:
+                    break
+                b *= 10
+        return c, b, None, lmis, info2, msg
+
+    # phase 1a: scaling and coordinates decided from the plant (Riccati), one projected solve
+    done = None
+    if scaling == "auto" and solver == "clarabel" and formulation != "sgc":
+        fast, att, sv, finfo = _riccati_start(plant0, solver, eps)
+        attempts += att
+        solves += sv
+        info.update(finfo)
+        if fast is not None:
+            done = reconstruct_first([fast])
+            if done[2] is None:
+                done = None     # no certified controller: the scaling ladder takes over
+
+    # phase 1b: min γ, over the scaling ladder
     ladder = ["auto", "diagonal", "none"] if scaling == "auto" and solver != "scs" else [scaling]
     # second rung: a tighter bound on X, Y (singular plants whose X, Y grow without bound make
     # the solver fail at ρ; the bound-active flag then reports the infimal-γ situation)
     ladder = [(sc, r) for r in ((rho, rho * 1e-3) if len(ladder) > 1 else (rho,)) for sc in ladder]
-    tried, solves, attempts, cands = set(), [], [], []
     infeasible = False
-    for sc, r in ladder:
+    for sc, r in ladder if done is None else []:
         sp, S = scale(plant0, sc)
         if (S.method, r) in tried:
             continue
@@ -493,38 +754,29 @@ def hinf_output_feedback(P, *, nu: int | None = None, ny: int | None = None,
         if st == OPTIMAL and r == rho and clean:
             break       # every solve of this rung ended optimal at the full bound: take it
     info["attempts"] = attempts
-    # reconstruction order: an optimum at the full bound alone; otherwise every candidate (an
-    # optimum at the tighter bound, 'inaccurate' stops if accepted) by increasing γ*, keeping the
-    # first whose controller is certified
-    if cands and cands[-1]["clean"] and cands[-1]["rho"] == rho:
-        order = [cands[-1]]
-    else:
-        order = sorted((c for c in cands if c["certified"] or accept_inaccurate), key=lambda c: c["gamma"])
-    if not order:
-        sinfo = SolverInfo.merged(solves, solves[-1].status, attempts)
-        if infeasible and not cands:
-            return Design(METHOD, INFEASIBLE, solver=sinfo, info=info,
-                          message="H∞ output-feedback LMIs infeasible (or not within the X, Y bound ρ)")
-        msg = "min-γ LMI did not solve: " + "; ".join(attempts)
-        if cands:
-            info["gamma_at_stop"] = min(c["gamma"] for c in cands)
-            msg += f" (stopped at γ = {info['gamma_at_stop']:.6g})"
-        return Design(METHOD, FAILED, solver=sinfo, info=info, message=msg)
-
-    # phase 2: reconstruction at the back-off level (escalated when there is no strict margin)
-    for c in order:
-        gs_opt, cz, sp, S = c["gs"], c["cz"], c["plant"], c["S"]
-        b, K0s = backoff, None
-        while True:
-            K0s, lmis, info2, si2, msg = _phase2(sp, (1.0 + b) * gs_opt, solver, eps, c["rho"])
-            solves.append(si2)
-            attempts.append(f"[{S.method}, ρ={c['rho']:g}] reconstruct at (1+{b:g})γ*: {si2.status}"
-                            + (f" ({msg})" if msg else ""))
-            if K0s is not None or b * 10 > max_backoff:
-                break
-            b *= 10
-        if K0s is not None:
-            break
+    if done is None:
+        # reconstruction order: an optimum at the full bound alone; otherwise every candidate
+        # (an optimum at the tighter bound, 'inaccurate' stops if accepted) by increasing γ*,
+        # keeping the first whose controller is certified
+        if cands and cands[-1]["clean"] and cands[-1]["rho"] == rho:
+            order = [cands[-1]]
+        else:
+            order = sorted((c for c in cands if c["certified"] or accept_inaccurate),
+                           key=lambda c: c["gamma"])
+        if not order:
+            sinfo = SolverInfo.merged(solves, solves[-1].status, attempts)
+            if infeasible and not cands:
+                return Design(METHOD, INFEASIBLE, solver=sinfo, info=info,
+                              message="H∞ output-feedback LMIs infeasible (or not within the X, Y bound ρ)")
+            msg = "min-γ LMI did not solve: " + "; ".join(attempts)
+            if cands:
+                info["gamma_at_stop"] = min(c["gamma"] for c in cands)
+                msg += f" (stopped at γ = {info['gamma_at_stop']:.6g})"
+            return Design(METHOD, FAILED, solver=sinfo, info=info, message=msg)
+        # phase 2: reconstruction at the back-off level (escalated when there is no strict margin)
+        done = reconstruct_first(order)
+    c, b, K0s, lmis, info2, msg = done
+    gs_opt, cz, sp, S = c["gs"], c["cz"], c["plant"], c["S"]
     certified, bound, rho = c["certified"], c["bound"], c["rho"]
 
     def to_plant_gamma(g):
