@@ -14,15 +14,18 @@ import pytest
 import scipy.linalg as sla
 import scipy.signal as sig
 
+from lmi_susp.cases.quarter_constrained import measured_plant
 from lmi_susp.check.constraints import bump_energy, bump_velocity
 from lmi_susp.check.norms import hinf_norm
 from lmi_susp.cli import main
 from lmi_susp.errors import ProblemError
 from lmi_susp.lmi.energy_peak import constrained_hinf_state_feedback
-from lmi_susp.lmi.of_constrained import constrained_hinf_output_feedback, feedthrough_mode
+from lmi_susp.lmi.of_constrained import (
+    constrained_hinf_output_feedback,
+    feedthrough_mode,
+)
 from lmi_susp.models.quarter_car import CONSTRAINED_REF as REF
 from lmi_susp.models.quarter_car_plants import constrained_velocity_plant
-from lmi_susp.cases.quarter_constrained import measured_plant
 from lmi_susp.plant import GeneralizedPlant
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -103,6 +106,32 @@ def test_force_limit_makes_the_controller_strictly_proper(design):
     assert np.all(np.asarray(design.controller.D) == 0)
     only_travel = [PLANT.z_names.index("susp_defl"), PLANT.z_names.index("tire_load_ratio")]
     assert feedthrough_mode(PLANT, only_travel) == "free"
+
+
+def _limits_hold(A, B, C, D, outs):
+    """Every limit by the scipy Gramian over all of w, and the bump (road velocity alone,
+    scipy.signal.lsim) below that bound; returns ``{name: (bound, peak)}``."""
+    W = sla.solve_continuous_lyapunov(A, -B @ B.T)
+    t = np.linspace(0.0, 12.0 / np.min(np.abs(np.linalg.eigvals(A).real)), 60001)
+    _, y, _ = sig.lsim((A, B[:, :1], C, D[:, :1]), bump_velocity(t, **BUMP), t)
+    out = {}
+    for name, lim in LIMITS.items():
+        i = outs.index(name)
+        assert np.abs(D[i]).max() == 0.0
+        bound = float(np.sqrt(E * C[i] @ W @ C[i]))
+        peak = float(np.max(np.abs(y[:, i])))
+        assert bound <= lim * (1 + 1e-6) and peak <= bound, name
+        out[name] = (bound, peak)
+    return out
+
+
+def test_design_meets_every_limit_by_gramian_and_bump(design):
+    """The loop closed by python-control's LFT (positive feedback u = K(s) y), not the
+    package's interconnection."""
+    cl = PLANT.sys.lft(design.controller, ny=PLANT.ny, nu=PLANT.nu)
+    A, B, C, D = (np.asarray(M, float) for M in (cl.A, cl.B, cl.C, cl.D))
+    assert np.max(np.linalg.eigvals(A).real) < 0
+    _limits_hold(A, B, C, D, PLANT.z_names)
 
 
 @pytest.mark.slow
@@ -202,17 +231,10 @@ def test_shipped_problem_meets_every_limit_by_gramian_and_bump(report):
     outs = report["plant"]["outputs"][:part["z"]]
     ins = report["plant"]["inputs"][:part["w"]]
     assert ins == ["r_dot", "n_susp_defl", "n_body_acc"]
-    W = sla.solve_continuous_lyapunov(A, -B @ B.T)
-    T = 12.0 / np.min(np.abs(np.linalg.eigvals(A).real))
-    t = np.linspace(0.0, T, 60001)
-    _, y, _ = sig.lsim((A, B[:, :1], C, D[:, :1]), bump_velocity(t, **BUMP), t)
     assert [c["name"] for c in report["constraints"]] == list(LIMITS)
+    ours = _limits_hold(A, B, C, D, outs)
     for c in report["constraints"]:
-        i = outs.index(c["name"])
-        assert np.abs(D[i]).max() == 0.0
-        bound = float(np.sqrt(E * C[i] @ W @ C[i]))
-        peak = float(np.max(np.abs(y[:, i])))
-        assert bound <= LIMITS[c["name"]] * (1 + 1e-6) and peak <= bound
+        bound, peak = ours[c["name"]]
         assert c["passed"] and c["energy_bound"] == pytest.approx(bound, rel=1e-6)
         assert c["bump_peak"] == pytest.approx(peak, rel=1e-3)
     perf = [outs.index(n) for n in PERF]
@@ -224,3 +246,14 @@ def test_shipped_problem_meets_every_limit_by_gramian_and_bump(report):
     f = 2j * np.pi * np.array([0.3, 1.0, 5.7, 20.0])
     rows = [outs.index(n) for n in LIMITS]
     np.testing.assert_allclose(clc(f), control.ss(A, B, C[rows], D[rows])(f), rtol=1e-8, atol=1e-12)
+
+
+@pytest.mark.slow
+def test_infeasible_limits_exit_1_naming_the_binding_ones(tmp_path, capsys):
+    path = tmp_path / "p.yaml"
+    path.write_text(BASE + "synthesis: {method: of_constrained, constraints: "
+                           "{susp_defl: 0.08, tire_load_ratio: 1.0, force: 2500}}\n")
+    assert main(["solve", str(path)]) == 1
+    out = capsys.readouterr()
+    text = out.out + out.err
+    assert "infeasible" in text and "binding" in text and "susp_defl" in text

@@ -202,7 +202,7 @@ def _phase1(F, perf, cons, mode, solver, eps, rho, attempts):
     """min μ on ``F``, on ``F`` with the performance rows normalised by ``1/√μ̃``, and in the
     X/Y-balanced coordinates of that solution. Returns ``(status, μ̃*, cz, plant, infos)``
     with ``μ(plant) = cz² μ(F)``."""
-    si, mu, v = _min_mu(F, perf, cons, mode, solver, eps, rho, "min μ", attempts)
+    si, mu, _ = _min_mu(F, perf, cons, mode, solver, eps, rho, "min μ", attempts)
     infos = [si]
     if si.status not in SOLVED or mu is None or mu <= 0:
         return si.status, None, 1.0, F, infos
