@@ -2,7 +2,8 @@
 
 Usage::
 
-    python benchmarks/bench_scale.py [--cases sf_hinf,riccati_sf,lqr_sdp,lqr_riccati,hinf_of]
+    python benchmarks/bench_scale.py [--cases sf_hinf,sf_hinf_riccati,sf_hinf_mingamma,riccati_sf,
+                                              lqr_sdp,lqr_riccati,hinf_of]
                                      [--sizes 10,20,30] [--of-sizes 10,14] [--csv out.csv]
                                      [--plot docs/figures/scaling.png]
 
@@ -15,6 +16,12 @@ and CPU time (the machine is shared: CPU time is the comparable number), cvxpy c
 solver time, interior-point iterations, number of solves, γ (or the LQR cost) and, for the LMI
 cases, the independent reference: the Riccati γ-bisection (state feedback) or the LQR gain of
 the CARE. Not a test: nothing is asserted; the table goes to docs/performance.md.
+
+State-feedback H∞ cases: ``sf_hinf`` is the default design (Riccati bracket of γ*, then one LMI
+at γ_b, :func:`lmi_susp.lmi.hinf.fixed_level_state_feedback`), ``sf_hinf_riccati`` the
+``route: riccati`` design (no SDP), ``sf_hinf_mingamma`` the min-γ LMI program the default used
+before (:func:`lmi_susp.lmi.mixed.state_feedback_program`), ``riccati_sf`` the reference
+Hamiltonian bisection alone (:func:`lmi_susp.check.riccati.hinf_sf_gamma`, ``rtol = 1e-7``).
 """
 
 from __future__ import annotations
@@ -28,7 +35,8 @@ import time
 
 import numpy as np
 
-CASES = ("sf_hinf", "riccati_sf", "lqr_sdp", "lqr_riccati", "hinf_of")
+CASES = ("sf_hinf", "sf_hinf_riccati", "sf_hinf_mingamma", "riccati_sf", "lqr_sdp", "lqr_riccati",
+         "hinf_of")
 
 
 def random_plant(n: int, *, output_feedback: bool = False):
@@ -61,9 +69,13 @@ def run_case(case: str, n: int) -> dict:
     row = {"case": case, "n": n}
     t0, c0 = time.perf_counter(), time.process_time()
     d = None
-    if case == "sf_hinf":
+    if case in ("sf_hinf", "sf_hinf_riccati"):
         from lmi_susp.lmi.hinf import hinf_state_feedback
-        d = hinf_state_feedback(P)
+        d = hinf_state_feedback(P, route="riccati" if case == "sf_hinf_riccati" else "sdp")
+    elif case == "sf_hinf_mingamma":
+        from lmi_susp.lmi.channels import channel
+        from lmi_susp.lmi.mixed import state_feedback_program
+        d = state_feedback_program([P], hinf=channel(P), method="sf_hinf")
     elif case == "riccati_sf":
         row["gamma"] = hinf_sf_gamma(P, rtol=1e-7)
     elif case == "lqr_sdp":
@@ -85,10 +97,15 @@ def run_case(case: str, n: int) -> dict:
                    solver_s=d.solver.solve_s if d.solver else None,
                    iterations=d.solver.iterations if d.solver else None,
                    solves=sum(1 for a in d.solver.attempts if ": " in a) if d.solver else None)
+        row["gamma_opt_source"] = d.info.get("gamma_opt_source")
+        row["riccati_s"] = d.info.get("riccati_s")
         if d.ok:
             v = verify(P, d)
             row["verified"] = bool(v.get("passed"))
-        if case == "sf_hinf":
+            row["lmi_min_eig"] = v.get("lmi_min_eig")
+            row["hinf_norm"] = v.get("hinf_norm")
+            row["gamma_b"] = d.gamma
+        if case.startswith("sf_hinf"):
             row["riccati_gamma"] = hinf_sf_gamma(P, rtol=1e-9)
         if case == "lqr_sdp" and d.K is not None:
             Q, R, N = lqr_weights(P)
@@ -112,7 +129,8 @@ def _child(case: str, n: int, timeout: float) -> dict:
 
 def markdown(rows) -> str:
     keys = ["case", "n", "status", "wall_s", "cpu_s", "compile_s", "solver_s", "iterations",
-            "solves", "peak_mb", "gamma", "riccati_gamma", "gain_rel_diff", "verified"]
+            "solves", "peak_mb", "gamma", "riccati_gamma", "gamma_b", "hinf_norm", "lmi_min_eig",
+            "gain_rel_diff", "verified"]
     fmt = lambda v: "" if v is None else (f"{v:.4g}" if isinstance(v, float) else str(v))  # noqa: E731
     out = ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
     out += ["| " + " | ".join(fmt(r.get(k)) for k in keys) + " |" for r in rows]

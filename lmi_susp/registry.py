@@ -230,6 +230,9 @@ class SFHinfOpts(_Opts):
     gain_bound: float | None = Field(None, gt=0)
     #: robust designs over a parameter box only: one common Lyapunov matrix, or one per vertex
     lyapunov: Literal["common", "vertex"] = "common"
+    #: sdp: gain and certificate from an SDP; riccati: from the game Riccati equation, no SDP
+    #: (nominal plant, no pole_region / gain_bound; :func:`lmi_susp.lmi.hinf.riccati_state_feedback`)
+    route: Literal["sdp", "riccati"] = "sdp"
 
 
 class H2Opts(_Opts):
@@ -381,6 +384,10 @@ def _sf_hinf(plant, o: SFHinfOpts, solver, vertices):
     for P in vertices or [plant]:
         if region is not None:
             check_attainable(P.A, P.B2, region)
+    if o.route == "riccati" and (vertices or region is not None or hook is not None
+                                 or np.linalg.matrix_rank(plant.D12) < plant.nu):
+        raise ProblemError("synthesis.route", "riccati needs a nominal plant with D12 of full "
+                                              "column rank, no pole_region and no gain_bound")
     if vertices and o.lyapunov == "vertex":
         if region is not None or hook is not None:
             raise ProblemError("synthesis.lyapunov", "vertex-dependent Lyapunov matrices are not "
@@ -395,7 +402,7 @@ def _sf_hinf(plant, o: SFHinfOpts, solver, vertices):
     else:
         d = hinf_state_feedback(plant, solver=solver, backoff=o.backoff, scaling=o.scaling,
                                 region=region, constraints=hook,
-                                backoff_objective=o.backoff_objective)
+                                backoff_objective=o.backoff_objective, route=o.route)
     if region is not None:
         d.info["pole_region"] = o.pole_region.model_dump()
     # verify() checks the nominal optimum against the Riccati bisection: a gain bound is meant to

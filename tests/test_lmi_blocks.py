@@ -55,14 +55,14 @@ def test_solve_path_records_every_attempt_and_stops_at_the_first_accepted():
 
 def test_program_size_counts_symmetric_variables_once():
     """X symmetric 3×3 (6 scalars) + y (2): 8 variables; cones of order 3 and 4; estimate
-    16·(6² + 10² + 8²) bytes."""
+    16·(8 + 6 + 10)² bytes (the dense KKT factor of order m + Σ k(k+1)/2)."""
     X = cp.Variable((3, 3), symmetric=True)
     y = cp.Variable(2)
     M = cp.bmat([[X, np.zeros((3, 1))], [np.zeros((1, 3)), cp.reshape(y[0], (1, 1), order="F")]])
     prob = cp.Problem(cp.Minimize(cp.trace(X) + cp.sum(y)), [X >> 0, M >> 0])
     s = program_size(prob)
     assert s.variables == 8 and sorted(s.psd) == [3, 4]
-    assert s.bytes == 16.0 * (6 ** 2 + 10 ** 2 + 8 ** 2)
+    assert s.bytes == 16.0 * (8 + 6 + 10) ** 2
 
 
 def test_a_500_state_design_is_refused_before_any_work():

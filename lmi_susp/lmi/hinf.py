@@ -37,16 +37,19 @@ import control
 import cvxpy as cp
 import numpy as np
 
-from ..design import Design
-from ..plant import state_balancing, state_feedback_plant
-from .blocks import EPS, brl_matrix, sym
+from ..design import Design, SolverInfo
+from ..plant import Scaling, scale, solution_coordinates, state_balancing, state_feedback_plant
+from .blocks import EPS, STRICT, brl_matrix, gain, holds, min_gain_constraints, sym
 from .channels import channel
+from .hinf_riccati import riccati_bracket, riccati_certificate
 from .mixed import state_feedback_program
 from .regions import PoleRegion
-from .solve import solve
-from .status import SOLVED
+from .size import check_dimensions
+from .solve import solve, solve_path
+from .status import FAILED, INACCURATE, OPTIMAL, SOLVED
 
-__all__ = ["hinf_bound", "hinf_state_feedback", "brl_matrix"]
+__all__ = ["hinf_bound", "hinf_state_feedback", "fixed_level_state_feedback",
+           "riccati_state_feedback", "brl_matrix"]
 
 
 def hinf_bound(sys: control.StateSpace, *, solver: str = "clarabel", scaling: str = "auto") -> Design:
@@ -106,7 +109,7 @@ def hinf_state_feedback(P, nu: int | None = None, *, ny: int | None = None, solv
                         backoff: float = 1e-3, scaling: str = "auto",
                         constraints: Callable | None = None,
                         backoff_objective: str = "min_gain",
-                        region: PoleRegion | None = None) -> Design:
+                        region: PoleRegion | None = None, route: str = "sdp") -> Design:
     """Minimum-γ state-feedback H∞ (L2-gain) synthesis, ``u = −K x``.
 
     Parameters
@@ -133,21 +136,32 @@ def hinf_state_feedback(P, nu: int | None = None, *, ny: int | None = None, solv
         every attempt is listed in ``Design.solver.attempts``.
     region : PoleRegion, optional
         Closed-loop poles in this LMI region (Chilali & Gahinet 1996), with the same ``X``.
+    route : "sdp" | "riccati"
+        ``"sdp"``: the gain and its certificate come from an SDP. Without ``constraints`` and
+        ``region`` and with ``D12`` of full column rank, γ* is bracketed by the game Riccati
+        equation (:func:`lmi_susp.lmi.hinf_riccati.riccati_bracket`) and ONE LMI is solved, at
+        ``γ_b`` (:func:`fixed_level_state_feedback`); if that fails, and otherwise, the LMI
+        minimises γ itself (:func:`lmi_susp.lmi.mixed.state_feedback_program`).
+        ``"riccati"``: no SDP; the gain and its certificate come from the regularised game
+        Riccati equation at ``γ_b`` (:func:`riccati_state_feedback`).
 
     Returns
     -------
     Design
-        ``gamma_opt`` = LMI optimum γ*, ``gamma`` = γ_b, ``controller`` = K; on infeasibility or
+        ``gamma_opt`` = γ* (``info["gamma_opt_source"]``: ``"riccati"`` for the Riccati bracket,
+        ``"lmi"`` for the min-γ LMI), ``gamma`` = γ_b, ``controller`` = K; on infeasibility or
         solver failure no gain is returned.
 
     Raises
     ------
     ValueError
-        ``ny > 0`` ("state feedback uses the state; ny must be 0"), or a StateSpace without ``nu``.
+        ``ny > 0`` ("state feedback uses the state; ny must be 0"), a StateSpace without ``nu``,
+        an unknown ``route``, or ``route="riccati"`` with constraints, a region or a rank-deficient
+        ``D12``.
 
     See Also
     --------
-    lmi_susp.lmi.mixed.state_feedback_program : the program solved (one vertex).
+    lmi_susp.lmi.mixed.state_feedback_program : the min-γ program (one vertex).
     lmi_susp.check.riccati : the Riccati γ* it is tested against.
 
     Examples
@@ -168,9 +182,229 @@ def hinf_state_feedback(P, nu: int | None = None, *, ny: int | None = None, solv
     0.707
     """
     P = state_feedback_plant(P, nu, ny)
+    if route not in ("sdp", "riccati"):
+        raise ValueError(f"unknown route {route!r} (known: sdp, riccati)")
+    plain = (constraints is None and (region is None or region.empty)
+             and np.linalg.matrix_rank(P.D12) == P.nu)
+    if route == "riccati":
+        if not plain:
+            raise ValueError("route 'riccati' needs D12 of full column rank and no pole region "
+                             "or extra constraints (use route 'sdp')")
+        return riccati_state_feedback(P, backoff=backoff, scaling=scaling)
+    tried = []
+    if plain:
+        d = fixed_level_state_feedback(P, solver=solver, backoff=backoff, scaling=scaling,
+                                       backoff_objective=backoff_objective)
+        if d.ok:
+            return d
+        tried = [f"riccati level: {a}" for a in (d.solver.attempts if d.solver else [d.message])]
     d = state_feedback_program([P], hinf=channel(P), region=region, solver=solver, backoff=backoff,
                                scaling=scaling, method="sf_hinf", constraints=constraints,
                                backoff_objective=backoff_objective)
     d.info.pop("vertices", None)
     d.info.pop("channels", None)
+    d.info["gamma_opt_source"] = "lmi"
+    if tried and d.solver is not None:
+        d.solver.attempts = tried + d.solver.attempts
     return d
+
+
+def _sf_brl(P, X, Y, level: float):
+    """State-feedback BRL of :mod:`lmi_susp.lmi.hinf` at a fixed level γ after the congruence
+    ``diag(I, γ^{−1/2}I, γ^{−1/2}I)`` (level 1 in the (2,2), (3,3) blocks), ``⪯ 0``; numpy or
+    cvxpy ``X, Y``."""
+    bmat = np.block if isinstance(X, np.ndarray) else cp.bmat
+    r = 1.0 / np.sqrt(level)
+    W = P.A @ X + P.B2 @ Y
+    CX = P.C1 @ X + P.D12 @ Y
+    nw, nz = P.nw, P.nz
+    return sym(bmat([[W + W.T, r * P.B1, r * CX.T],
+                     [r * P.B1.T, -np.eye(nw), (r * r) * P.D11.T],
+                     [r * CX, (r * r) * P.D11, -np.eye(nz)]]))
+
+
+def _bracket(P, scaling: str, backoff: float):
+    """Scale ``P``, bracket γ* by the game Riccati equation and return ``(Pn, S, lo, hi, γ_b)``
+    (levels in the scaled plant's units, ``γ̃ = g_z γ``)."""
+    n, m = P.n, P.nu
+    check_dimensions(n * (n + 1) // 2 + m * n + 1, [n + P.nw + P.nz, n],
+                     "state-feedback LMI program")
+    Pn, S = scale(P, scaling)
+    lo, hi = riccati_bracket(Pn)
+    S = Scaling(T=S.T, Tinv=S.Tinv, su=S.su, sy=S.sy, gz=float(S.gz), method=S.method)
+    return Pn, S, lo, hi, hi * (1.0 + backoff)
+
+
+def fixed_level_state_feedback(P, *, solver: str = "clarabel", backoff: float = 1e-3,
+                               scaling: str = "auto", backoff_objective: str = "min_gain") -> Design:
+    """State-feedback H∞ at the Riccati level: γ* bracketed by the game Riccati equation, then ONE
+    LMI (the state-feedback BRL of the module docstring) at ``γ_b = (1 + backoff)γ*``.
+
+    The LMI is solved on the scaled plant (:func:`lmi_susp.plant.scale`) with w scaled so that
+    ``γ̃* = 1``, objective ``backoff_objective`` as in :func:`hinf_state_feedback`
+    (``"min_gain"`` falls back to ``"margin"``): the back-off solve of the min-γ program
+    without the min-γ solve before it. (Solving it instead in coordinates where the Riccati
+    solution is the identity took fewer iterations, but the min-gain objective then means
+    something else: on the quarter car its gain put a closed-loop pole at 1.3·10⁵ Hz.) As in
+    the min-γ program, a solution with ``cond X > 10³`` or accepted from an inaccurate solve is
+    re-solved once in coordinates where that ``X`` is the identity, and the better conditioned
+    certified solution is kept (both at ``γ_b``). No min-γ solve: γ* is the Riccati value (``info["gamma_opt_source"] =
+    "riccati"``, the bracket in ``info["riccati_bracket"]``), and the returned gain is certified
+    at ``γ_b`` by the LMI, re-evaluated in numpy in ``Design.lmis``. A point the solver calls
+    inaccurate is accepted only if those LMIs hold strictly.
+
+    Parameters
+    ----------
+    P : GeneralizedPlant
+        ``D12`` of full column rank.
+    solver, backoff, scaling, backoff_objective
+        As in :func:`hinf_state_feedback`.
+
+    Returns
+    -------
+    Design
+        ``method="sf_hinf"``; status ``"failed"`` (no gain) when the LMI at ``γ_b`` is not solved.
+
+    Examples
+    --------
+    ``ẋ = −x + w + u``, ``z = [x; u]``: ``γ* = 1/√2`` (by hand, :func:`hinf_state_feedback`):
+
+    >>> from lmi_susp.plant import GeneralizedPlant
+    >>> G = GeneralizedPlant.from_matrices([[-1.0]], [[1.0]], [[1.0]], [[1.0], [0.0]],
+    ...                                    D12=[[0.0], [1.0]])
+    >>> d = fixed_level_state_feedback(G)
+    >>> d.status, round(d.gamma_opt, 6), d.info["gamma_opt_source"], d.gamma / d.gamma_opt
+    ('optimal', 0.707107, 'riccati', 1.001)
+    """
+    if backoff_objective not in ("min_gain", "margin"):
+        raise ValueError(f"unknown backoff_objective {backoff_objective!r}")
+    import time
+    t0 = time.perf_counter()
+    Pn, S, lo, hi, gb = _bracket(P, scaling, backoff)
+    info = {"gamma_opt_source": "riccati", "riccati_bracket": [lo / S.gz, hi / S.gz],
+            "riccati_s": time.perf_counter() - t0, "backoff": backoff}
+    c = 1.0 / hi  # w scaled so that the scaled optimum is 1
+    Ps = type(Pn).from_matrices(Pn.A, c * Pn.B1, Pn.B2, Pn.C1, None, c * Pn.D11, Pn.D12)
+    kinds = ["min_gain", "margin"] if backoff_objective == "min_gain" else ["margin"]
+    r = _level_solve(Ps, 1.0 + backoff, kinds, solver, "")
+    if r["K"] is not None and (r["strict"] or r["cond_X"] > 1e3):
+        # second pass in coordinates where the first X is the identity, as the min-γ program
+        T2, T2i = solution_coordinates(r["X"])
+        r2 = _level_solve(Ps.transformed(T2, T2i), 1.0 + backoff, kinds, solver, "refined: ")
+        r2["attempts"] = r["attempts"] + r2["attempts"]
+        if r2["K"] is not None:
+            r2["K"] = r2["K"] @ T2i
+        r = r2 if r2["K"] is not None and r2["cond_X"] <= r["cond_X"] else {**r, "attempts": r2["attempts"]}
+    rec = SolverInfo.merged(r["infos"], r["status"], r["attempts"])
+    if r["K"] is None:
+        return Design(method="sf_hinf", status=FAILED, solver=rec, gamma_opt=hi / S.gz, info=info,
+                      message=f"sf_hinf: LMI at the Riccati level {gb / S.gz:.6g} failed "
+                              f"({r['status']})")
+    K = S.unscale_state_gain(r["K"])
+    info.update(backoff_objective=r["kind"], backoff_status=r["status"], scaling=S.method,
+                cond_X=r["cond_X"], gain_norm=float(np.linalg.norm(K, 2)))
+    return Design(method="sf_hinf", status=OPTIMAL, controller=K, gamma_opt=hi / S.gz,
+                  gamma=gb / S.gz, solver=rec, lmis=r["lmis"], info=info)
+
+
+def _level_solve(Ps, level: float, kinds, solver: str, label: str) -> dict:
+    """The LMI of :func:`fixed_level_state_feedback` at ``level`` on the plant ``Ps`` (scaled,
+    γ̃* = 1), objectives ``kinds`` in turn; returns a dict with the gain ``K`` (``ũ = −K x̃``,
+    ``None`` unless certified), ``X``, ``cond_X``, ``lmis`` (numpy), ``strict`` (an inaccurate
+    point accepted because its LMIs hold strictly), ``status``, ``kind``, ``infos``, ``attempts``."""
+    n, m = Ps.n, Ps.nu
+    X = cp.Variable((n, n), symmetric=True)
+    Y = cp.Variable((m, n))
+    M = _sf_brl(Ps, X, Y, level)
+    I = np.eye(M.shape[0])
+
+    def problem(kind):
+        t = cp.Variable()
+        if kind == "min_gain":  # ‖Y‖ ≤ t, X ⪰ I/t  ⇒  ‖F‖ ≤ t² (in these coordinates)
+            return cp.Problem(cp.Minimize(t), [M << -STRICT * I] + min_gain_constraints(Y, X, t))
+        return cp.Problem(cp.Maximize(t), [M << -t * I, X >> t * np.eye(n), t <= 1])
+
+    def numeric():
+        if X.value is None or Y.value is None:
+            return None
+        Xv = sym(X.value)
+        return {"brl": _sf_brl(Ps, Xv, Y.value, level), "X>0": -Xv}
+
+    accepted = {}
+
+    def accept(inf):
+        if inf.status == OPTIMAL:
+            return True
+        mats = numeric()
+        if inf.status == INACCURATE and mats is not None and holds(mats, strict=True):
+            inf.attempts.append("point accepted: every LMI strictly feasible when re-evaluated")
+            accepted["strict"] = True
+            return True
+        return False
+
+    k, info_b, rec = solve_path([(f"{label}LMI at the Riccati level ({kd})", (lambda kd=kd: problem(kd)), {})
+                                 for kd in kinds], solver, accept=accept)
+    out = {"K": None, "status": info_b.status, "kind": kinds[k], "infos": [rec],
+           "attempts": list(rec.attempts), "strict": bool(accepted), "cond_X": np.inf}
+    mats = numeric()
+    if mats is not None and (info_b.status == OPTIMAL or accepted):
+        Xv = sym(X.value)
+        out.update(K=-gain(Y.value, Xv), X=Xv, cond_X=float(np.linalg.cond(Xv)), lmis=mats)
+    return out
+
+
+def riccati_state_feedback(P, *, backoff: float = 1e-3, scaling: str = "auto") -> Design:
+    """State-feedback H∞ without an SDP (``route: riccati``): γ* by the game Riccati bracket,
+    the gain and its certificate from the regularised game Riccati equation at
+    ``γ_b = (1 + backoff)γ*`` (:func:`lmi_susp.lmi.hinf_riccati.riccati_certificate`: ``P_ε ≻ 0``
+    and the closed-loop bounded real lemma at ``P_ε/γ_b``, evaluated in numpy).
+
+    This is a Riccati design, not an LMI solve: ``Design.lmis`` holds the BRL evaluated at the
+    Riccati solution, so that verification re-checks it like an LMI certificate.
+
+    Parameters
+    ----------
+    P : GeneralizedPlant
+        ``D12`` of full column rank.
+    backoff, scaling
+        As in :func:`hinf_state_feedback` (``backoff > 0``: the certificate needs a strict margin).
+
+    Returns
+    -------
+    Design
+        ``method="sf_hinf"``, ``info["route"] = "riccati"``, ``gamma_opt`` the Riccati γ*,
+        ``gamma`` = γ_b; status ``"failed"`` when no ``ε`` gives a strict certificate.
+
+    Examples
+    --------
+    ``ẋ = −x + w + u``, ``z = [x; u]``: ``γ* = 1/√2``; near it the gain tends to the optimal
+    ``k = 1`` (by hand, :func:`hinf_state_feedback`):
+
+    >>> from lmi_susp.plant import GeneralizedPlant
+    >>> G = GeneralizedPlant.from_matrices([[-1.0]], [[1.0]], [[1.0]], [[1.0], [0.0]],
+    ...                                    D12=[[0.0], [1.0]])
+    >>> d = riccati_state_feedback(G)
+    >>> d.status, round(float(d.gamma_opt), 6), d.solver.name, round(float(d.K[0, 0]), 1)
+    ('optimal', 0.707107, 'scipy.solve_continuous_are', 1.0)
+    """
+    import time
+    t0 = time.perf_counter()
+    Pn, S, lo, hi, gb = _bracket(P, scaling, backoff)
+    cert = riccati_certificate(Pn, gb) if backoff > 0 else None
+    info = {"gamma_opt_source": "riccati", "route": "riccati", "riccati_bracket": [lo / S.gz, hi / S.gz],
+            "backoff": backoff, "scaling": S.method}
+    if cert is None:
+        return Design(method="sf_hinf", status=FAILED, gamma_opt=hi / S.gz, info=info,
+                      solver=SolverInfo("scipy.solve_continuous_are", FAILED,
+                                        solve_s=time.perf_counter() - t0,
+                                        attempts=["riccati certificate: no strict ε found"]),
+                      message=f"sf_hinf (route riccati): no strict certificate at "
+                              f"{gb / S.gz:.6g} (try a larger backoff)")
+    Ks, lmis = cert
+    K = S.unscale_state_gain(Ks)
+    info["gain_norm"] = float(np.linalg.norm(K, 2))
+    return Design(method="sf_hinf", status=OPTIMAL, controller=K, gamma_opt=hi / S.gz,
+                  gamma=gb / S.gz, lmis=lmis, info=info,
+                  solver=SolverInfo("scipy.solve_continuous_are", OPTIMAL,
+                                    solve_s=time.perf_counter() - t0,
+                                    attempts=["riccati certificate: optimal"]))

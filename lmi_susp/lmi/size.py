@@ -2,11 +2,14 @@
 
 An interior-point SDP solver (Clarabel) factors at every iteration a KKT system whose PSD-cone
 blocks are dense: a ``k × k`` LMI contributes a dense ``s × s`` block with ``s = k(k+1)/2``, and
-eliminating the cones leaves a Schur complement that is dense in the ``m`` scalar variables. The
-memory estimate is therefore ``16 (Σ s_i² + m²)`` bytes (doubles, the blocks and their factors);
-it is a lower bound of what the solver needs, so a program above the machine's memory cannot be
-solved and is refused before cvxpy compiles it (a 500-state state-feedback H∞ program: ~2·10⁵
-variables, an estimate of a few hundred GB).
+the cones couple all ``m`` scalar variables, so the factor of the KKT matrix (order
+``N = m + Σ s_i``) fills in to a dense ``N × N`` one. The memory estimate is therefore
+``16 N²`` bytes (doubles, the matrix and its factor). Measured on a 60-state state-feedback H∞
+LMI (min γ, X ≻ 0; N = 6256): estimate 0.58 GiB, peak resident memory of the solving process
+0.75 GiB (of which ~0.16 GiB is Python, numpy, cvxpy); the earlier estimate
+``16 (Σ s_i² + m²)`` (0.2 GiB) missed the fill-in. A program above the machine's memory cannot
+be solved and is refused before cvxpy compiles it (a 500-state state-feedback H∞ program:
+~1.3·10⁵ variables, an estimate of 2 TiB).
 """
 
 from __future__ import annotations
@@ -59,8 +62,8 @@ def machine_memory() -> float:
 
 def _estimate(variables: int, psd) -> ProgramSize:
     psd = tuple(int(k) for k in psd)
-    dense = sum((k * (k + 1) // 2) ** 2 for k in psd) + int(variables) ** 2
-    return ProgramSize(variables=int(variables), psd=psd, bytes=16.0 * dense)
+    order = sum(k * (k + 1) // 2 for k in psd) + int(variables)  # N of the module docstring
+    return ProgramSize(variables=int(variables), psd=psd, bytes=16.0 * order ** 2)
 
 
 def _guard(size: ProgramSize, limit: float | None, what: str) -> ProgramSize:
@@ -82,7 +85,7 @@ def check_dimensions(variables: int, psd, what: str = "LMI program",
     >>> check_dimensions(n * (n + 1) // 2 + 3 * n + 1, [n + 9, n], limit=2**34)
     Traceback (most recent call last):
     ...
-    lmi_susp.errors.ProblemError: model: LMI program too large for this machine: 126751 variables, PSD cones of order 509, 500, estimated memory 724 GiB > 16 GiB (reduce the number of states)
+    lmi_susp.errors.ProblemError: model: LMI program too large for this machine: 126751 variables, PSD cones of order 509, 500, estimated memory 2.17e+03 GiB > 16 GiB (reduce the number of states)
     """
     return _guard(_estimate(variables, psd), limit, what)
 
