@@ -311,7 +311,8 @@ class SFFFHinfOpts(SFConstrainedOpts):
 class MeasurementNoiseOpts(BaseModel):
     """``measurement_noise: {susp_defl, body_acc}``: weights [m, m/s² per unit input] of the
     sensor-noise inputs the quarter_car case adds to ``y = [susp_defl, body_acc]`` (they make
-    ``D21`` full row rank; part of w, so the energy bound covers them)."""
+    ``D21`` full row rank; part of w, so the energy bound covers them). A ``state_space`` plant
+    brings its own y and D21; these weights are then not used."""
 
     model_config = ConfigDict(extra="forbid")
     susp_defl: float = Field(1e-2, gt=0, lt=1e6)
