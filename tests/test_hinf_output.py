@@ -116,3 +116,52 @@ def test_pbh_precheck_names_the_defect():
     assert np.linalg.matrix_rank(np.vstack([A - np.eye(2), P.C2])) == 1
     d = hinf_output_feedback(P)
     assert d.status == "infeasible" and "detectable" in d.message and "λ = 1" in d.message
+
+
+# ẋ = −x + w₁ + u, z = [x; u], y = x + w₂ (γ* = √3 − 1, module docstring example)
+_SCALAR = GeneralizedPlant.from_matrices([[-1.0]], [[1.0, 0.0]], [[1.0]], [[1.0], [0.0]],
+                                         [[1.0]], D12=[[0.0], [1.0]], D21=[[0.0, 1.0]])
+
+
+def test_riccati_xy_matches_the_scalar_riccati_equation():
+    """Both Glover–Doyle equations are ``(γ⁻² − 1)X² − 2X + 1 = 0``; the stabilising root is
+    ``X∞ = (1 − √(2 − γ⁻²)) / (γ⁻² − 1)`` (by hand), and the LMI prediction X = Y = γ/X∞."""
+    from lmi_susp.lmi.hinf_output import riccati_xy
+
+    g = 0.8
+    a = g ** -2 - 1
+    x_inf = (1 - np.sqrt(1 - a)) / a
+    X, Y = riccati_xy(_SCALAR, g)
+    assert X[0, 0] == pytest.approx(g / x_inf, rel=1e-10)
+    assert Y[0, 0] == pytest.approx(g / x_inf, rel=1e-10)
+    assert riccati_xy(_SCALAR, 0.7) is None      # below γ* = 0.732: no positive solution pair
+
+
+def test_explicit_sgc_controller_from_a_feasible_xy_meets_gamma():
+    """At γ = 0.8 the projected LMIs hold for Y = X = 1.2 (the Y-inequality is
+    (Y/γ)² − 2Y/γ + γ⁻² − 1 < 0 ⇔ Y/γ ∈ (1 − √(2 − γ⁻²), 1 + √(2 − γ⁻²)), and XY > 1); the
+    closed-form SGC variables give a controller whose closed loop, by Hamiltonian bisection, is
+    stable with ‖T_zw‖∞ < 0.8."""
+    from lmi_susp.lmi.hinf_output import _certify, explicit_sgc
+
+    g, X, Y = 0.8, np.array([[1.2]]), np.array([[1.2]])
+    Om, L = explicit_sgc(_SCALAR, X, Y, g)
+    assert np.linalg.eigvalsh(L).max() < 0
+    K, lmis, info, msg = _certify(_SCALAR, X, Y, Om, g, {})
+    assert K is not None, msg
+    cl = _SCALAR.close_output_feedback(K)
+    assert np.linalg.eigvals(np.asarray(cl.A)).real.max() < 0
+    assert hinf_norm(cl)[0] < g
+
+
+def test_riccati_started_path_solves_a_regular_plant_with_two_projected_solves():
+    """A regular 6-state plant: γ* within 1e-4 of the sb10ad bisection, two SDPs (projected min γ,
+    projected margin), controller verified by the independent checks."""
+    P = _regular_plant(3, n=6, nw=3, nu=2, nz=3, ny=1)
+    d = hinf_output_feedback(P)
+    assert d.ok, d.message
+    att = d.info["attempts"]
+    assert att[0].startswith("[riccati-balanced") and "reconstruct (projected)" in att[-1], att
+    g_ref, _ = hinfsyn_bisect(P, rtol=1e-7)
+    assert abs(d.gamma_opt / g_ref - 1) < 1e-4
+    assert verify(P, d)["passed"]

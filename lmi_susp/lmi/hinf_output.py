@@ -325,6 +325,13 @@ def riccati_bracket(plant: GeneralizedPlant, rtol: float = 1e-4, max_calls: int 
     """
     from ..check.slicot import sb10ad_at
 
+    def full_rank(M, k):
+        sv = np.linalg.svd(M, compute_uv=False)
+        return sv.size >= k and sv[k - 1] > np.sqrt(np.finfo(float).eps) * max(sv[0], 1e-300)
+
+    # sb10ad's rank assumptions first: where they fail every sb10ad call fails, slowly (~2 s each)
+    if not (full_rank(plant.D12, plant.nu) and full_rank(plant.D21, plant.ny)):
+        return None
     calls = 0
 
     def ok(g):
@@ -335,7 +342,7 @@ def riccati_bracket(plant: GeneralizedPlant, rtol: float = 1e-4, max_calls: int 
     hi = 1.0
     while not ok(hi):
         hi *= 8.0
-        if calls >= 20:
+        if calls >= 12:
             return None
     lo = hi / 8.0
     while ok(lo) and calls < 40:
