@@ -10,8 +10,11 @@ Run: ``python benchmarks/bench_sweep.py [--workers 2] [--compleib-max-nx 10]``. 
 For each: the sequential time in this process (after one warm-up solve, so imports and first
 compilations are not counted), the Dask time on an already started cluster whose workers have
 imported the package, and the cluster start cost (LocalCluster + Client + that import on every
-worker) on its own. The load average is printed with the results: on a shared machine it
-decides the speedup more than anything here.
+worker) on its own. The quarter-car grid also runs sequentially without compiled-program reuse
+(``reuse=False``: every point compiles its cvxpy program, as ``lmi-susp solve`` does), with the
+cvxpy compile time summed over the points both ways and the tables compared. The load average
+is printed with the results: on a shared machine it decides the speedup more than anything here.
+``--skip-compleib`` times the quarter-car grid only.
 """
 
 from __future__ import annotations
@@ -69,6 +72,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--compleib-max-nx", type=int, default=10)
+    ap.add_argument("--skip-compleib", action="store_true")
     args = ap.parse_args(argv)
     from lmi_susp.sweeps import sweep
     from lmi_susp.sweeps.execute import execute
@@ -80,8 +84,11 @@ def main(argv=None) -> int:
     t0 = time.perf_counter()
     seq = sweep(LQR, PARAMS)
     t_seq = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    fresh = sweep(LQR, PARAMS, reuse=False)
+    t_fresh = time.perf_counter() - t0
 
-    fn, tasks = _compleib_tasks(args.compleib_max_nx)
+    fn, tasks = _compleib_tasks(args.compleib_max_nx) if not args.skip_compleib else (None, [])
     seq_rows = [None] * len(tasks)
     t0 = time.perf_counter()
     execute(fn, tasks, lambda i, r: seq_rows.__setitem__(i, r))
@@ -101,16 +108,21 @@ def main(argv=None) -> int:
         cluster.close()
     cols = [c for c in seq.columns if c not in TIMING_COLUMNS]
     same = seq[cols].equals(par[cols])
+    same_fresh = seq[cols].equals(fresh[cols])
     diff = [(a["plant"], k) for a, b in zip(seq_rows, par_rows) for k in a
             if k != "time_s" and a.get(k) != b.get(k)]
     same_cl = not diff
     print(f"load average after:  {' '.join(f'{x:.1f}' for x in os.getloadavg())}")
     print(f"cluster start ({args.workers} workers): {t_up:.1f} s up, {t_ready:.1f} s with the package "
           "imported on every worker")
+    print(f"quarter-car grid, sequential: compiled programs reused {t_seq:.2f} s (cvxpy compile "
+          f"{seq['solver.setup_s'].sum():.3f} s over {len(seq)} points), not reused {t_fresh:.2f} s "
+          f"(compile {fresh['solver.setup_s'].sum():.3f} s); same table: {same_fresh}")
     print(f"{'batch':<34} {'tasks':>5} {'sequential':>11} {'dask':>8} {'speedup':>8} {'incl. start':>12}  same")
-    for label, n, ts, tp, eq in (("quarter-car LQR grid (m × R)", len(seq), t_seq, t_par, same),
-                                 (f"COMPleib hinf_of, nx ≤ {args.compleib_max_nx}", len(tasks), t_cl_seq,
-                                  t_cl_par, same_cl)):
+    batches = [("quarter-car LQR grid (m × R)", len(seq), t_seq, t_par, same)]
+    if tasks:
+        batches.append((f"COMPleib hinf_of, nx ≤ {args.compleib_max_nx}", len(tasks), t_cl_seq, t_cl_par, same_cl))
+    for label, n, ts, tp, eq in batches:
         print(f"{label:<34} {n:>5} {ts:>10.1f}s {tp:>7.1f}s {ts / tp:>7.2f}x {ts / (tp + t_ready):>11.2f}x  {eq}")
     if diff:
         print("COMPleib rows that differ (plant, field):", diff[:8])

@@ -1,9 +1,13 @@
 """Truck-cab benchmarks (seed 000; issue 5).
 
-1. LQR as an SDP (cvxpy + Clarabel, balanced and refined: ``lmi_susp.lmi.h2.lqr_sdp``) against
-   the Riccati reference (scipy) as the Padé order of the axle delays — hence the state
-   dimension — grows. The design plant is the vehicle plus the Padé-delayed road driven by one
-   white noise (full state incl. the delay states), one Padé block per axle link.
+1. LQR as an SDP (cvxpy + Clarabel, ``lmi_susp.lmi.h2.lqr_sdp``) against the Riccati reference
+   (scipy) as the Padé order of the axle delays — hence the state dimension — grows. The design
+   plant is the vehicle plus the Padé-delayed road driven by one white noise (full state incl.
+   the delay states), one Padé block per axle link. The road and delay states are not
+   controllable, so the SDP runs on the 18 controllable states (``sdp_states``) and the rest of
+   P follows from a Sylvester and a Lyapunov equation; ``--full`` also times the SDP on all
+   states (``reduce=False``). Wall and CPU time of the whole ``lqr_sdp`` call (cvxpy compile
+   included); on a shared machine CPU time is the comparable number.
 2. A weight sweep p1 = p2 over ``--points`` values (default 21, 0.2e-9 … 1.4e-9) with the
    compiled cvxpy problem reused (R as a Parameter, DPP) and without reuse (a new SDP per point).
 
@@ -26,7 +30,13 @@ from lmi_susp.models.truck_cab import TruckCabParams, truck_model
 from lmi_susp.check.riccati import lqr_riccati
 
 
-def bench_orders(orders):
+def _timed(fn):
+    t0, c0 = time.perf_counter(), time.process_time()
+    out = fn()
+    return out, time.perf_counter() - t0, time.process_time() - c0
+
+
+def bench_orders(orders, full=False):
     rows = []
     p = TruckCabParams()
     tm = truck_model(p, "active")
@@ -39,13 +49,14 @@ def bench_orders(orders):
         for _ in range(20):
             K0, _ = lqr_riccati(plant.A, plant.B2, Q, R, N)
         t_ric = (time.perf_counter() - t0) / 20
-        t0 = time.perf_counter()
-        d = lqr_sdp(plant.A, plant.B2, Q, R, N, W=W)
-        t_sdp = time.perf_counter() - t0
-        rel = float(np.linalg.norm(d.K - K0) / np.linalg.norm(K0)) if d.ok else float("nan")
-        rows.append({"pade_order": n, "states": plant.n, "riccati_s": t_ric, "sdp_s": t_sdp,
-                     "sdp_solve_s": d.solver.solve_s, "ratio": t_sdp / t_ric, "gain_rel_diff": rel,
-                     "status": d.status})
+        for reduce in (True, False) if full else (True,):
+            d, t_sdp, c_sdp = _timed(lambda: lqr_sdp(plant.A, plant.B2, Q, R, N, W=W, reduce=reduce))
+            rel = float(np.linalg.norm(d.K - K0) / np.linalg.norm(K0)) if d.ok else float("nan")
+            rows.append({"pade_order": n, "states": plant.n,
+                         "sdp_states": d.info.get("controllable_states", plant.n), "riccati_s": t_ric,
+                         "sdp_s": t_sdp, "sdp_cpu_s": c_sdp, "compile_s": d.solver.setup_s,
+                         "solver_s": d.solver.solve_s, "iterations": d.solver.iterations,
+                         "gain_rel_diff": rel, "status": d.status})
     return rows
 
 
@@ -75,12 +86,17 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--orders", default="2,4,6,8")
     ap.add_argument("--points", type=int, default=21)
+    ap.add_argument("--full", action="store_true", help="also the SDP on every state (reduce=False)")
     ap.add_argument("--csv", metavar="DIR")
     a = ap.parse_args(argv)
-    r1 = bench_orders([int(x) for x in a.orders.split(",")])
+    import os
+
+    print(f"load average: {' '.join(f'{x:.1f}' for x in os.getloadavg())}")
+    r1 = bench_orders([int(x) for x in a.orders.split(",")], a.full)
     _print(r1)
     r2 = bench_sweep(a.points)
     _print(r2)
+    print(f"load average: {' '.join(f'{x:.1f}' for x in os.getloadavg())}")
     if a.csv:
         Path(a.csv).mkdir(parents=True, exist_ok=True)
         for name, rows in (("truck_orders.csv", r1), ("truck_sweep.csv", r2)):
