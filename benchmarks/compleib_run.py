@@ -6,9 +6,9 @@ Usage::
                                       [--out docs/compleib_results.md] [--json rows.json]
                                       [--workers N | --scheduler tcp://HOST:PORT]
 
-Each plant runs in its own Python process (``--child``) with a wall-clock timeout, so that one
-slow plant cannot stall the batch: a plant that does not finish is reported as
-``timeout after N s``, a crash of the child as ``solver error``.
+Each plant runs in its own forked process with a wall-clock timeout, so that one slow plant
+cannot stall the batch: a plant that does not finish is reported as ``timeout after N s``, an
+exception or a crash of the child (e.g. out of memory) as ``solver error``.
 
 With ``--workers``/``--scheduler`` the plants run as Dask tasks (:mod:`lmi_susp.sweeps.execute`,
 the engine of ``lmi-susp sweep``); the table keeps the plant order.
@@ -32,7 +32,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -119,24 +118,42 @@ def _head(name: str, d: dict, ref: dict) -> dict:
             "assumptions_hold": bool(ref.get("assumptions", {}).get("all_hold"))}
 
 
+def _child(conn, name, max_nx, solver):
+    try:
+        conn.send(run_one(name, load_plants()[name], load_refs().get(name, {}), max_nx, solver))
+    except BaseException as err:  # noqa: BLE001 - reported as the plant's status
+        conn.send({"error": f"{type(err).__name__}: {err}"})
+    conn.close()
+
+
 def run_isolated(name: str, max_nx: int, timeout: float, solver: str = "clarabel") -> dict:
-    """:func:`run_one` for plant ``name`` in a child process, killed after ``timeout`` s."""
+    """:func:`run_one` for plant ``name`` in a forked child process (the imports are inherited,
+    not repeated), terminated after ``timeout`` s of wall-clock time."""
+    import multiprocessing as mp
+
     d, ref = load_plants()[name], load_refs().get(name, {})
     if d["nx"] > max_nx:
         return run_one(name, d, ref, max_nx, solver)
-    cmd = [sys.executable, __file__, "--child", name, "--max-nx", str(max_nx), "--solver", solver]
+    ctx = mp.get_context("fork")
+    recv, send = ctx.Pipe(duplex=False)
+    proc = ctx.Process(target=_child, args=(send, name, max_nx, solver), daemon=True)
     t0 = time.perf_counter()
-    try:
-        out = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
-    except subprocess.TimeoutExpired:
-        return {**_head(name, d, ref), "status": f"timeout after {timeout:g} s",
-                "time_s": time.perf_counter() - t0, "note": "no result within the per-plant budget"}
-    lines = [ln for ln in out.stdout.splitlines() if ln.startswith("{")]
-    if out.returncode != 0 or not lines:
-        tail = (out.stderr.strip().splitlines() or ["(no output)"])[-1][:160]
-        return {**_head(name, d, ref), "status": "solver error", "time_s": time.perf_counter() - t0,
-                "note": f"child exit {out.returncode}: {tail}"}
-    return json.loads(lines[-1])
+    proc.start()
+    send.close()
+    row = recv.recv() if recv.poll(timeout) else None
+    elapsed = time.perf_counter() - t0
+    if proc.is_alive():
+        proc.kill()
+    proc.join()
+    if row is None:
+        if elapsed >= timeout:
+            return {**_head(name, d, ref), "status": f"timeout after {timeout:g} s", "time_s": elapsed,
+                    "note": "no result within the per-plant budget"}
+        return {**_head(name, d, ref), "status": "solver error", "time_s": elapsed,
+                "note": f"child process died (exit code {proc.exitcode})"}
+    if "error" in row:
+        return {**_head(name, d, ref), "status": "solver error", "time_s": elapsed, "note": row["error"]}
+    return row
 
 
 NOTES = """
@@ -211,7 +228,6 @@ def main(argv=None) -> int:
     ap.add_argument("--max-nx", type=int, default=60)
     ap.add_argument("--timeout", type=float, default=600.0, help="wall-clock seconds per plant")
     ap.add_argument("--solver", default="clarabel")
-    ap.add_argument("--child", default=None, help=argparse.SUPPRESS)
     ap.add_argument("--only", default="", help="comma-separated plant names")
     ap.add_argument("--out", default=str(ROOT / "docs" / "compleib_results.md"))
     ap.add_argument("--json", default=None, help="also write the rows as JSON")
@@ -219,10 +235,6 @@ def main(argv=None) -> int:
     ap.add_argument("--scheduler", default=None, help="run on this Dask scheduler (tcp://HOST:PORT)")
     args = ap.parse_args(argv)
     plants, refs = load_plants(), load_refs()
-    if args.child:
-        row = run_one(args.child, plants[args.child], refs.get(args.child, {}), args.max_nx, args.solver)
-        print(json.dumps(row, default=float), flush=True)
-        return 0
     names = [n for n in args.only.split(",") if n] or sorted(plants, key=lambda n: (plants[n]["nx"], n))
     rows, t0 = [None] * len(names), time.perf_counter()
 
