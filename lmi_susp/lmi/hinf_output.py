@@ -578,8 +578,8 @@ def _riccati_start(plant0: GeneralizedPlant, solver: str, eps: float):
     :func:`_balance_from`); then one projected min-γ solve there (:func:`build_projected`).
 
     Returns ``(candidate or None, attempts, solves, info)``; ``None`` when the bracket or the
-    Riccati solutions do not exist, the solve gives no γ, or the X, Y bound moved γ* more than
-    1e-4 above the bracket (the scaling ladder then takes over).
+    Riccati solutions do not exist, the solve gives no γ, or γ* ends more than 1e-4 above the
+    bracket (the scaling ladder then takes over).
     """
     sp, S = scale(plant0, "auto")
     info, attempts, solves = {}, [], []
@@ -604,8 +604,11 @@ def _riccati_start(plant0: GeneralizedPlant, solver: str, eps: float):
     touched = bool(max(np.linalg.eigvalsh(_eval(v["X"])).max(),
                        np.linalg.eigvalsh(_eval(v["Y"])).max()) > 0.5 * RHO_RICCATI)
     info["gamma_opt_vs_bracket"] = gs - 1.0
-    if touched and gs > 1.0 + 1e-4:
-        attempts.append(f"[riccati] X, Y bound active and γ* {gs - 1:+.1e} above the bracket")
+    if gs > 1.0 + 1e-4:
+        # the LMI stopped above a level sb10ad admits: the bound ρ cut the optimum, or the
+        # solver stopped early (AC4: 7e-3 above), or sb10ad's own level is not achievable (EB1)
+        attempts.append(f"[riccati] γ* {gs - 1:+.1e} above the bracket"
+                        + (" (X, Y bound active)" if touched else ""))
         return None, attempts, solves, info
     info["xy_bound_touched"] = touched
     return ({"gs": gs, "cz": cz, "plant": sp2, "S": S, "bound": False, "rho": RHO_RICCATI,
