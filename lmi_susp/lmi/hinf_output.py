@@ -557,6 +557,8 @@ def _phase2_projected(sp: GeneralizedPlant, gs_b: float, solver: str, eps: float
     if r is None:
         return None, {}, info, si, "explicit SGC variables: no admissible μ"
     Om, L = r
+    if np.linalg.eigvalsh(L).max() > 1e-7 * max(1.0, np.linalg.norm(L, 2)):
+        return None, {}, info, si, "explicit SGC variables: L∞ not negative definite"
     lmis = {k: _eval(e) for k, e in v["Linf"].items()}
     lmis.update({"hinf_sgc": L, "xy_coupling": _eval(v["Lxy"])})
     K0s, lmis, info2, msg = _certify(sp, X, Y, Om, gs_b, lmis)
