@@ -50,7 +50,7 @@ def bench_orders(orders, full=False):
             K0, _ = lqr_riccati(plant.A, plant.B2, Q, R, N)
         t_ric = (time.perf_counter() - t0) / 20
         for reduce in (True, False) if full else (True,):
-            d, t_sdp, c_sdp = _timed(lambda: lqr_sdp(plant.A, plant.B2, Q, R, N, W=W, reduce=reduce))
+            d, t_sdp, c_sdp = _timed(lambda r=reduce: lqr_sdp(plant.A, plant.B2, Q, R, N, W=W, reduce=r))  # noqa: B023
             rel = float(np.linalg.norm(d.K - K0) / np.linalg.norm(K0)) if d.ok else float("nan")
             rows.append({"pade_order": n, "states": plant.n,
                          "sdp_states": d.info.get("controllable_states", plant.n), "riccati_s": t_ric,

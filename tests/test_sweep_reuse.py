@@ -101,7 +101,7 @@ def test_reduced_sdp_on_rotated_uncontrollable_part_equals_care():
 def test_unstable_uncontrollable_part_is_not_reduced():
     A = np.diag([-1.0, 0.5])  # x2 unstable and unreachable: no stabilising LQR exists
     B = np.array([[1.0], [0.0]])
-    Z, nc, At, _ = controllable_split(A, B)
+    _, nc, At, _ = controllable_split(A, B)
     assert nc == 1 and At[1, 1] == pytest.approx(0.5)
     d = lqr_sdp(A, B, np.eye(2), np.eye(1))
     assert "controllable_states" not in d.info and d.status != "optimal"

@@ -183,7 +183,7 @@ def _lqr_reduced(A, B, Q, R, N, W, **kw):
     """:func:`lqr_sdp` with the SDP on the controllable part only (``reduce=True``); ``None``
     when ``(A, B)`` is controllable or its uncontrollable part is not stable (then the full SDP
     runs and reports what it finds)."""
-    n, m = B.shape
+    n = B.shape[0]
     T, Tinv, _ = state_balancing(A, B, np.eye(n), "diagonal")  # x = T Z x̃, T diagonal
     Z, nc, At, Bt = controllable_split(Tinv @ A @ T, Tinv @ B)
     if nc == n or nc == 0 or np.max(np.linalg.eigvals(At[nc:, nc:]).real) >= 0:

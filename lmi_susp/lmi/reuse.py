@@ -16,9 +16,9 @@ from __future__ import annotations
 import contextlib
 import threading
 from collections import OrderedDict
-from typing import Callable, Hashable
+from collections.abc import Callable, Hashable
 
-__all__ = ["MAX_PROGRAMS", "program", "reusing", "cache_info"]
+__all__ = ["MAX_PROGRAMS", "cache_info", "program", "reusing"]
 
 #: most programs kept per thread (least recently used dropped first)
 MAX_PROGRAMS = 8
