@@ -26,9 +26,13 @@ Numerics: frequencies are normalised by ``ω₀ = √(ω₁ω₂)`` (``A, B → 
 band ``[ω₁/ω₀, ω₂/ω₀]``), the state is balanced (balanced realization when A is stable, else
 LAPACK gebal; a lightly damped mode needs the former) and the output scaled by a first estimate
 of the level; ``min μ`` is solved, the output rescaled by its optimum (so that μ* ≈ 1), and
-``min μ`` solved again with ``M ⪯ −δI`` (δ = 1e-9, 1e-8, … until it holds). That solution is
-the **certificate**: its ``P`` (Hermitian part) and ``Q`` (projected on the PSD cone) are
-re-checked in numpy, ``λ_max(M) < 0`` with ``Q ⪰ 0`` exactly, which proves the bound at its μ.
+``min μ`` solved again with the state block ``M_xx ⪯ −δI`` (δ = 1e-9, 1e-8, … until a
+certificate is found; a margin on the whole of M would cost ~δ‖(jω − A)⁻¹B‖² in μ, 0.2 % at
+ζ = 10⁻³). That solution gives the **certificate**, in numpy: ``P`` its Hermitian part, ``Q``
+projected on the PSD cone (so ``Q ⪰ 0`` exactly), ``M_xx ≺ 0`` checked, the smallest level of
+this (P, Q) from the Schur complement ``μ₀ = λ_max(M_ww⁰ − M_wx M_xx⁻¹ M_xw)``, and
+``λ_max(M(P, Q, μ₀(1 + b))) < 0`` checked beyond round-off for the smallest b ∈ {1e-8, …, 1e-5};
+``γ = √(μ₀(1 + b))``.
 """
 
 from __future__ import annotations
@@ -43,7 +47,7 @@ from ..lmi.status import SOLVED
 
 __all__ = ["band_kyp_level", "band_kyp_lmi"]
 
-#: margins δ of ``M ⪯ −δI`` tried in turn for the numpy-checked certificate (data scaled to μ* ≈ 1)
+#: margins δ of ``M_xx ⪯ −δI`` tried in turn for the numpy-checked certificate (data scaled to μ* ≈ 1)
 MARGINS = (1e-9, 1e-8, 1e-7, 1e-6)
 
 
@@ -170,10 +174,11 @@ def band_kyp_level(sys, f_lo: float, f_hi: float, *, solver: str = "clarabel") -
     Returns
     -------
     dict
-        ``gamma``: the certified level (√μ of the margin-δ solve, whose P, Q pass the numpy
-        check), None when none was found; ``gamma_opt``: ``min √μ`` without margin (the level
-        itself, not a certificate); ``margin`` (δ, scaled data), ``lmi_max_eig`` (``λ_max(M)``
-        of the checked certificate, scaled data), ``status``, ``solves``.
+        ``gamma``: the certified level (module docstring; the P, Q of the margin-δ solve
+        pass the numpy check at γ²), None when none was found; ``gamma_opt``: ``min √μ``
+        without margin (the level itself, not a certificate); ``margin`` (δ, scaled data),
+        ``lmi_max_eig`` (``λ_max(M)`` of the checked certificate, scaled data), ``status``,
+        ``solves``.
     """
     if not (np.isfinite(f_lo) and np.isfinite(f_hi)) or f_lo <= 0 or f_hi <= f_lo:
         raise ValueError(f"band needs 0 < f_lo < f_hi (finite, Hz), got [{f_lo}, {f_hi}]")
