@@ -5,7 +5,7 @@ Usage::
     python benchmarks/bench_scale.py [--cases sf_hinf,sf_hinf_riccati,sf_hinf_mingamma,riccati_sf,
                                               lqr_sdp,lqr_riccati,hinf_of]
                                      [--sizes 10,20,30] [--of-sizes 10,14] [--csv out.csv]
-                                     [--plot docs/figures/scaling.png]
+                                     [--plot docs/figures/scaling.png] [--rows run1.jsonl ...]
 
 Plants (seeded, ``numpy.random.default_rng(n)``): random stable A (spectral abscissa −0.5),
 3 disturbances, 3 inputs, regular performance channel ``z = [C1 x; u]`` (``D12ᵀ[C1 D12] = [0 I]``)
@@ -164,13 +164,18 @@ def main(argv=None):
     ap.add_argument("--timeout", type=float, default=900.0)
     ap.add_argument("--csv")
     ap.add_argument("--plot")
+    ap.add_argument("--rows", nargs="+", help="read rows (the JSON lines printed on stderr by "
+                    "earlier runs) instead of running; for the table and plot of several runs")
     ap.add_argument("--child", nargs=2, help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
     if a.child:
         print(json.dumps(run_case(a.child[0], int(a.child[1]))), flush=True)
         return 0
     rows = []
-    for case in a.cases.split(","):
+    for path in a.rows or []:
+        with open(path) as f:
+            rows += [json.loads(ln) for ln in f if ln.startswith("{")]
+    for case in [] if a.rows else a.cases.split(","):
         sizes = a.of_sizes if case == "hinf_of" else a.sizes
         for n in (int(s) for s in sizes.split(",")):
             r = _child(case, n, a.timeout)

@@ -38,7 +38,13 @@ import cvxpy as cp
 import numpy as np
 
 from ..design import Design, SolverInfo
-from ..plant import Scaling, scale, solution_coordinates, state_balancing, state_feedback_plant
+from ..plant import (
+    Scaling,
+    scale,
+    solution_coordinates,
+    state_balancing,
+    state_feedback_plant,
+)
 from .blocks import EPS, STRICT, brl_matrix, gain, holds, min_gain_constraints, sym
 from .channels import channel
 from .hinf_riccati import riccati_bracket, riccati_certificate
@@ -247,8 +253,13 @@ def fixed_level_state_feedback(P, *, solver: str = "clarabel", backoff: float = 
     solution is the identity took fewer iterations, but the min-gain objective then means
     something else: on the quarter car its gain put a closed-loop pole at 1.3·10⁵ Hz.) As in
     the min-γ program, a solution with ``cond X > 10³`` or accepted from an inaccurate solve is
-    re-solved once in coordinates where that ``X`` is the identity, and the better conditioned
-    certified solution is kept (both at ``γ_b``). No min-γ solve: γ* is the Riccati value (``info["gamma_opt_source"] =
+    re-solved once, here in coordinates where the regularised Riccati solution
+    ``X_ε = γ_b P_ε⁻¹`` (:func:`lmi_susp.lmi.hinf_riccati.riccati_certificate`) is the identity
+    (that ``X`` where none exists), and of the two certified solutions (both at ``γ_b``) the
+    one with the smaller scaled gain (``"min_gain"``) or the better conditioned ``X``
+    (``"margin"``) is kept. (Random 10-/20-state plants: ‖K‖ 1.2·10⁴ / 2.1·10³ this way, vs
+    1.3·10⁷ / 1.9·10⁶ refining in the first X's coordinates and 1.8·10⁴ / 1.5·10⁶ from the
+    min-γ program; the Riccati route's gains are 910 / 2.5·10³.) No min-γ solve: γ* is the Riccati value (``info["gamma_opt_source"] =
     "riccati"``, the bracket in ``info["riccati_bracket"]``), and the returned gain is certified
     at ``γ_b`` by the LMI, re-evaluated in numpy in ``Design.lmis``. A point the solver calls
     inaccurate is accepted only if those LMIs hold strictly.
@@ -288,13 +299,20 @@ def fixed_level_state_feedback(P, *, solver: str = "clarabel", backoff: float = 
     kinds = ["min_gain", "margin"] if backoff_objective == "min_gain" else ["margin"]
     r = _level_solve(Ps, 1.0 + backoff, kinds, solver, "")
     if r["K"] is not None and (r["strict"] or r["cond_X"] > 1e3):
-        # second pass in coordinates where the first X is the identity, as the min-γ program
-        T2, T2i = solution_coordinates(r["X"])
+        # second pass in coordinates where an X is the identity: the regularised Riccati
+        # solution's X = γ_b P_ε⁻¹ where it exists (the first X otherwise, as the min-γ program)
+        cert = riccati_certificate(Pn, gb)
+        X2 = gb * np.linalg.inv(-cert[1]["P>0"]) if cert is not None else r["X"]
+        T2, T2i = solution_coordinates(X2)
         r2 = _level_solve(Ps.transformed(T2, T2i), 1.0 + backoff, kinds, solver, "refined: ")
         r2["attempts"] = r["attempts"] + r2["attempts"]
+        r2["infos"] = r["infos"] + r2["infos"]
         if r2["K"] is not None:
             r2["K"] = r2["K"] @ T2i
-        r = r2 if r2["K"] is not None and r2["cond_X"] <= r["cond_X"] else {**r, "attempts": r2["attempts"]}
+        if r2["K"] is None or _worse(r2, r, backoff_objective):
+            r = {**r, "attempts": r2["attempts"], "infos": r2["infos"]}
+        else:
+            r = r2
     rec = SolverInfo.merged(r["infos"], r["status"], r["attempts"])
     if r["K"] is None:
         return Design(method="sf_hinf", status=FAILED, solver=rec, gamma_opt=hi / S.gz, info=info,
@@ -305,6 +323,14 @@ def fixed_level_state_feedback(P, *, solver: str = "clarabel", backoff: float = 
                 cond_X=r["cond_X"], gain_norm=float(np.linalg.norm(K, 2)))
     return Design(method="sf_hinf", status=OPTIMAL, controller=K, gamma_opt=hi / S.gz,
                   gamma=gb / S.gz, solver=rec, lmis=r["lmis"], info=info)
+
+
+def _worse(r2: dict, r: dict, objective: str) -> bool:
+    """Both certified at γ_b: ``"min_gain"`` keeps the smaller (scaled) gain, ``"margin"`` the
+    better conditioned X."""
+    if objective == "min_gain":
+        return np.linalg.norm(r2["K"], 2) >= np.linalg.norm(r["K"], 2)
+    return r2["cond_X"] > r["cond_X"]
 
 
 def _level_solve(Ps, level: float, kinds, solver: str, label: str) -> dict:
@@ -357,10 +383,11 @@ def riccati_state_feedback(P, *, backoff: float = 1e-3, scaling: str = "auto") -
     """State-feedback H∞ without an SDP (``route: riccati``): γ* by the game Riccati bracket,
     the gain and its certificate from the regularised game Riccati equation at
     ``γ_b = (1 + backoff)γ*`` (:func:`lmi_susp.lmi.hinf_riccati.riccati_certificate`: ``P_ε ≻ 0``
-    and the closed-loop bounded real lemma at ``P_ε/γ_b``, evaluated in numpy).
+    and the closed-loop bounded real lemma at ``P_ε`` in its Riccati-inequality form, evaluated
+    in numpy).
 
-    This is a Riccati design, not an LMI solve: ``Design.lmis`` holds the BRL evaluated at the
-    Riccati solution, so that verification re-checks it like an LMI certificate.
+    This is a Riccati design, not an LMI solve: ``Design.lmis`` holds those matrices evaluated
+    at the Riccati solution, so that verification re-checks them like an LMI certificate.
 
     Parameters
     ----------

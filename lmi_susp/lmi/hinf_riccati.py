@@ -25,8 +25,7 @@ that :func:`lmi_susp.check.verify.verify` compares γ* with.
   ``P_ε`` of the equation with ``C1ᵀC1 + εI`` (``ε`` relative, tried from 1e-2 down): then
   ``P_ε ≻ 0`` and the closed loop ``(A − B2K, B1, C1 − D12K, D11)`` satisfies the bounded real
   lemma at ``γ_b`` *strictly* (the ARE of the closed loop at the worst-case disturbance holds
-  with ``−εI`` on its right-hand side); the BRL matrix is evaluated in numpy at ``P_ε/γ_b``
-  (:func:`lmi_susp.lmi.blocks.brl_matrix`).
+  with ``−εI`` on its right-hand side), checked in numpy in its Riccati-inequality form.
 """
 
 from __future__ import annotations
@@ -34,7 +33,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as sla
 
-from .blocks import brl_matrix, holds, sym
+from .blocks import sym
 
 __all__ = ["game_riccati", "riccati_bracket", "riccati_certificate"]
 
@@ -155,46 +154,59 @@ def riccati_bracket(P, rtol: float = 1e-9, gamma_max: float | None = None):
     return float(lo), float(hi)
 
 
-def riccati_certificate(P, gamma: float, eps=(1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 1e-5, 1e-6, 1e-8),
-                        tol: float | None = None):
+def riccati_certificate(P, gamma: float, eps=(1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 1e-5, 1e-6, 1e-8)):
     """A certified state feedback at level ``gamma`` from the regularised game ARE (module
     docstring); returns ``(K, lmis)`` or ``None``.
 
-    ``lmis`` holds ``−P_ε`` and the bounded-real-lemma matrix of the closed loop at ``P_ε/γ``
-    in the coordinates ``x = P_ε^{−1/2} x̂`` where ``P_ε`` becomes ``I`` (a congruence with
-    ``diag(P_ε^{−1/2}, I, I)``: the same inequality, its eigenvalue margin no longer hidden by
-    the spread of ``P_ε``), both ``⪯ 0``, evaluated in numpy; the first (largest) ``ε`` for
-    which both hold strictly, ``λ_max < −tol·‖M‖₂`` (:func:`lmi_susp.lmi.blocks.holds`), is
-    used. Near γ* the margin is small relative to ``‖M‖`` (``P_ε`` grows as γ → γ*), so the
-    default ``tol`` is ``10·k·u`` (``k`` the order of the BRL matrix, ``u`` the unit roundoff):
-    ten times the error bound ``k·u·‖M‖₂`` of a backward-stable symmetric eigensolver, i.e. a
-    margin that rounding cannot produce.
+    The certificate is the bounded real lemma of the closed loop ``(A_K, B1, C_K, D11)``
+    (``A_K = A − B2K``, ``C_K = C1 − D12K``) at ``P_ε`` in its Schur-complement (Riccati
+    inequality) form, which is equivalent to the BRL matrix ``⪯ 0`` with ``P_ε ≻ 0``:
+
+    .. math::
+
+        A_K^TP + PA_K + C_K^TC_K + (PB_1 + C_K^TD_{11})(\\gamma^2I - D_{11}^TD_{11})^{-1}
+        (B_1^TP + D_{11}^TC_K) \\prec 0,\\quad P \\succ 0,\\quad D_{11}^TD_{11} \\prec \\gamma^2 I.
+
+    ``lmis`` holds the three matrices (``riccati_ineq``, ``P>0`` = ``−P_ε``, ``D11`` =
+    ``D11ᵀD11 − γ²I``), each ``⪯ 0``, evaluated in numpy. The first (largest) ``ε`` is used
+    for which each holds with a margin ten times the rounding bound of its evaluation,
+    ``10·n·u·Σ‖term‖₂`` (``u`` the unit roundoff): the Riccati inequality is a difference of
+    terms of order ‖P‖‖A‖ whose margin, ``≈ ε‖C1ᵀC1‖``, would be hidden in the full BRL matrix
+    (on a random 80-state plant the BRL's largest eigenvalue is −6e-11 at a norm of 6e3, i.e.
+    at rounding level, while the Riccati inequality holds with margin 1e-5 against terms of
+    order 1e2).
 
     Examples
     --------
     ``ẋ = −x + w + u``, ``z = [x; u]`` at ``γ = 1`` (``γ* = 1/√2``): the gain is close to the
-    ARE gain ``1/2`` (by hand, :func:`game_riccati`) and both LMIs hold strictly:
+    ARE gain ``1/2`` (by hand, :func:`game_riccati`) and the certificate holds:
 
+    >>> from lmi_susp.lmi.blocks import holds
     >>> from lmi_susp.plant import GeneralizedPlant
     >>> G = GeneralizedPlant.from_matrices([[-1.0]], [[1.0]], [[1.0]], [[1.0], [0.0]],
     ...                                    D12=[[0.0], [1.0]])
     >>> K, lmis = riccati_certificate(G, 1.0)
     >>> round(float(K[0, 0]), 1), sorted(lmis), holds(lmis, strict=True)
-    (0.5, ['P>0', 'brl'], True)
+    (0.5, ['D11', 'P>0', 'riccati_ineq'], True)
     """
+    u = np.finfo(float).eps
+    n = P.n
+    D11 = P.D11
+    Wd = gamma * gamma * np.eye(P.nw) - D11.T @ D11
+    if np.min(np.linalg.eigvalsh(Wd)) <= 10 * P.nw * u * gamma * gamma:
+        return None
     for e in eps:
         sol = game_riccati(P, gamma, e)
         if sol is None:
             continue
         Pe, K = sol
-        lam, V = np.linalg.eigh(Pe)
-        if lam.min() <= 0:
-            continue
-        T, Ti = (V * lam ** -0.5) @ V.T, (V * lam ** 0.5) @ V.T  # x = T x̂: P̂ = Tᵀ P_ε T = I
-        Acl, Ccl = Ti @ (P.A - P.B2 @ K) @ T, (P.C1 - P.D12 @ K) @ T
-        lmis = {"brl": brl_matrix(Acl, Ti @ P.B1, Ccl, P.D11, np.eye(P.n) / gamma, gamma),
-                "P>0": -Pe}
-        k = lmis["brl"].shape[0]
-        if holds(lmis, tol=10 * k * np.finfo(float).eps if tol is None else tol, strict=True):
-            return K, lmis
+        Acl, Ccl = P.A - P.B2 @ K, P.C1 - P.D12 @ K
+        L = Pe @ P.B1 + Ccl.T @ D11
+        terms = [Acl.T @ Pe, Ccl.T @ Ccl, L @ np.linalg.solve(Wd, L.T)]
+        ric = sym(terms[0] + terms[0].T + terms[1] + terms[2])
+        size = sum(np.linalg.norm(t, 2) for t in terms)
+        ev_p = np.linalg.eigvalsh(Pe)
+        if (np.max(np.linalg.eigvalsh(ric)) < -10 * n * u * size
+                and ev_p.min() > 10 * n * u * ev_p.max()):
+            return K, {"riccati_ineq": ric, "P>0": -Pe, "D11": -Wd}
     return None
