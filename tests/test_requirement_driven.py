@@ -40,12 +40,13 @@ synthesis: {method: sf_hinf}
 
 
 def test_issue_quarter_car_gets_a_bounded_bandwidth_design(tmp_path):
-    """The issue's user example through the CLI: the min-γ gain has a loop pole above 100 Hz
-    (35 kHz when the issue was filed); the requirement-driven redesign ends exit 0 with every
-    loop pole ≤ 100 Hz and disk margin ≥ 0.2 (eigenvalues and a sweep on the reported plant and
+    """The issue's user example through the CLI, asking loop poles ≤ 50 Hz: the default gain has
+    a loop pole above that (35 kHz when the issue was filed, 113 Hz from the min-γ program, 90 Hz
+    since the design at the Riccati level); the requirement-driven redesign ends exit 0 with every
+    loop pole ≤ 50 Hz and disk margin ≥ 0.2 (eigenvalues and a sweep on the reported plant and
     gain), body-acc RMS next to passive, and γ above the Riccati γ* it states."""
     src, out = tmp_path / "p.yaml", tmp_path / "r.json"
-    src.write_text(ISSUE_PROBLEM)
+    src.write_text(ISSUE_PROBLEM + "requirements: {max_pole_hz: 50.0}\n")
     assert main(["solve", str(src), "--json", str(out)]) == 0
     rep = json.loads(out.read_text())
     pl = rep["plant"]
@@ -54,7 +55,7 @@ def test_issue_quarter_car_gets_a_bounded_bandwidth_design(tmp_path):
     P = GeneralizedPlant.from_matrices(np.array(pl["A"]), B[:, :nw], B[:, nw:], C[:nz], None,
                                        D[:nz, :nw], D[:nz, nw:])  # z rows; the state is measured
     K = np.array(rep["controller"]["K"])
-    assert _fastest_hz(P, K) <= 100.0
+    assert _fastest_hz(P, K) <= 50.0
     assert rep["verification"]["fastest_pole_hz"] == pytest.approx(_fastest_hz(P, K), rel=1e-9)
     assert _sweep_alpha(P, K) >= 0.2
     assert rep["verification"]["margins"]["input"]["loop_at_a_time"][0]["disk_margin"] == pytest.approx(
@@ -65,7 +66,7 @@ def test_issue_quarter_car_gets_a_bounded_bandwidth_design(tmp_path):
     assert rep["info"]["gamma_star_unconstrained"] == pytest.approx(g_ric, rel=1e-4)
     assert rep["gamma"] > g_ric
     d0 = hinf_state_feedback(P)
-    assert _fastest_hz(P, d0.K) > 100.0  # why the redesign happened
+    assert _fastest_hz(P, d0.K) > 50.0  # why the redesign happened
 
 
 def test_asking_more_than_achievable_exits_1_naming_the_requirement(tmp_path, capsys):
