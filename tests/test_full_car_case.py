@@ -28,7 +28,7 @@ def _plant_blocks(rep):
 
 def test_full_car_lqr_problem_sdp_gain_equals_riccati_on_30_state_delayed_road_model():
     rep = run(load_problem(PROBLEMS / "full_car_lqr.yaml"))
-    assert exit_code(rep) == 0
+    assert exit_code(rep) == 0 and _requirements_met(rep, PROBLEMS / "full_car_lqr.yaml")
     A, B1, B2, C1, D12, n = _plant_blocks(rep)
     assert n == 30 and rep["design_model"]["road_states"] == 16  # 14 vehicle + 2 × (1 + 7 Padé)
     Q, R, N = C1.T @ C1, D12.T @ D12, C1.T @ D12
@@ -87,16 +87,26 @@ def test_bad_input_names_the_field(model, road, field):
     assert err.value.field == field
 
 
-def _requirements_met(rep):
+def _requirements_met(rep, path=None):
+    """Every requirement row passed; with ``path``, the vehicle defaults are among the rows
+    unless the problem file drops one with ``null`` (the rows are computed by check/margins
+    and check/requirements from the returned controller, not by the synthesis)."""
+    from lmi_susp.check.requirements import DEFAULTS
+
     reqs = rep.get("requirements") or []
     assert reqs, "the problem file states requirements"
+    if path is not None:
+        stated = load_problem(path).requirements or {}
+        names = {r["name"] for r in reqs}
+        for k in DEFAULTS:
+            assert k in names or (k in stated and stated[k] is None), k
     return all(r["passed"] for r in reqs)
 
 
 @pytest.mark.slow  # ~1 min CPU (10 min wall on a loaded 2-core machine)
 def test_full_car_hinf_of_problem_exits_0_with_requirements_met_and_beats_passive():
     rep = run(load_problem(PROBLEMS / "full_car_hinf_of.yaml"))
-    assert exit_code(rep) == 0 and _requirements_met(rep)
+    assert exit_code(rep) == 0 and _requirements_met(rep, PROBLEMS / "full_car_hinf_of.yaml")
     assert rep["design_model"]["states"] == 18 and rep["controller"]["A"] is not None
     # verified H∞ norm of the closed loop (Hamiltonian, verify) within the certificate
     assert rep["verification"]["hinf_norm"] <= rep["gamma"] * (1 + 1e-6)
@@ -106,7 +116,7 @@ def test_full_car_hinf_of_problem_exits_0_with_requirements_met_and_beats_passiv
 @pytest.mark.slow  # ~1 min CPU: the min-γ controller misses the margins, the pipeline backs off
 def test_half_car_hinf_problem_exits_0_with_requirements_met():
     rep = run(load_problem(PROBLEMS / "half_car_hinf.yaml"))
-    assert exit_code(rep) == 0 and _requirements_met(rep)
+    assert exit_code(rep) == 0 and _requirements_met(rep, PROBLEMS / "half_car_hinf.yaml")
     assert rep["verification"]["hinf_norm"] <= rep["gamma"] * (1 + 1e-6)
 
 
@@ -117,3 +127,31 @@ def test_half_car_state_feedback_hinf_is_verified_against_hamiltonian_and_riccat
     v = rep["verification"]
     assert v["hinf_norm"] <= rep["gamma"] * (1 + 1e-6)
     assert abs(v["gamma_opt_vs_riccati"]) < 1e-3  # LMI γ* vs Riccati (game ARE) bisection
+
+
+@pytest.mark.slow  # one constrained SDP on the 18-state full car (minutes on a loaded 2-core machine)
+def test_full_car_constrained_problem_meets_limits_and_requirements():
+    """Exit 0 with every requirement row passed (defaults included); the energy-to-peak bound of
+    each limited output recomputed here from the report's plant and gain by a scipy Lyapunov
+    solve, ``sqrt(E c W_c cᵀ)`` with ``A_F W_c + W_c A_Fᵀ + B1 B1ᵀ = 0``, is within its limit,
+    and the bump energy is the closed form ``(h²π²v/(2L) + (αv)² 3h²L/(8v)) / W``."""
+    path = PROBLEMS / "full_car_constrained.yaml"
+    prob = load_problem(path)
+    rep = run(prob)
+    assert exit_code(rep) == 0 and _requirements_met(rep, path)
+    A, B1, B2, C1, D12, n = _plant_blocks(rep)
+    K = np.asarray(rep["controller"]["K"])
+    names = rep["plant"]["outputs"][:C1.shape[0]]
+    r = rep["road"]
+    h, L, v = 0.05, 2.0, r["speed"]  # verify.bump defaults (the problem file sets no energy)
+    E = (h ** 2 * np.pi ** 2 * v / (2 * L) + (r["alpha"] * v) ** 2 * 3 * h ** 2 * L / (8 * v)) / r["intensity"]
+    AF = A - B2 @ K
+    Wc = sla.solve_continuous_lyapunov(AF, -B1 @ B1.T)
+    limits = prob.synthesis["constraints"]
+    assert set(limits) == {f"{k}_{c}" for k in ("d", "tyre") for c in ("fl", "fr", "rl", "rr")}
+    for name, lim in limits.items():
+        i = names.index(name)
+        c = C1[i] - D12[i] @ K
+        assert np.sqrt(E * c @ Wc @ c) <= lim * (1 + 1e-6), name
+    act, pas = rep["active"]["rms_exact"], rep["passive"]["rms_exact"]
+    assert all(act[s] < pas[s] for s in ("a_z", "a_th", "a_phi"))

@@ -42,7 +42,7 @@ from .margins import loop_checks
 __all__ = ["Requirements", "VEHICLE_MODELS", "DEFAULTS", "resolve", "evaluate", "failed", "describe",
            "add_loop_checks"]
 
-VEHICLE_MODELS = ("quarter_car", "quarter_hinf", "vss", "truck_cab")
+VEHICLE_MODELS = ("quarter_car", "quarter_hinf", "vss", "truck_cab", "full_car", "half_car")
 #: defaults for :data:`VEHICLE_MODELS` (and warn-only for ``state_space``)
 DEFAULTS = {"disk_margin": 0.2, "max_pole_hz": 100.0, "controller_stable": True}
 
