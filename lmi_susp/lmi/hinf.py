@@ -232,9 +232,6 @@ def _sf_brl(P, X, Y, level: float):
 def _bracket(P, scaling: str, backoff: float):
     """Scale ``P``, bracket γ* by the game Riccati equation and return ``(Pn, S, lo, hi, γ_b)``
     (levels in the scaled plant's units, ``γ̃ = g_z γ``)."""
-    n, m = P.n, P.nu
-    check_dimensions(n * (n + 1) // 2 + m * n + 1, [n + P.nw + P.nz, n],
-                     "state-feedback LMI program")
     Pn, S = scale(P, scaling)
     lo, hi = riccati_bracket(Pn)
     S = Scaling(T=S.T, Tinv=S.Tinv, su=S.su, sy=S.sy, gz=float(S.gz), method=S.method)
@@ -290,6 +287,9 @@ def fixed_level_state_feedback(P, *, solver: str = "clarabel", backoff: float = 
     if backoff_objective not in ("min_gain", "margin"):
         raise ValueError(f"unknown backoff_objective {backoff_objective!r}")
     import time
+    n, m = P.n, P.nu
+    check_dimensions(n * (n + 1) // 2 + m * n + 1, [n + P.nw + P.nz, n],
+                     "state-feedback LMI program (route: riccati needs no SDP)")
     t0 = time.perf_counter()
     Pn, S, lo, hi, gb = _bracket(P, scaling, backoff)
     info = {"gamma_opt_source": "riccati", "riccati_bracket": [lo / S.gz, hi / S.gz],
