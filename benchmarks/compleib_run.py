@@ -159,10 +159,13 @@ def run_isolated(name: str, max_nx: int, timeout: float, solver: str = "clarabel
 NOTES = """
 ## Reading the table
 
-- **match / above**: on the 8 plants with a SLICOT reference inside the size cutoff the LMI γ* is
-  within 1e-4 of sb10ad's best verified γ on 7; on AC4 (D11 ≠ 0) Clarabel ends "optimal" 2.2e-3
-  above it on every rung of the scaling ladder — a solver-accuracy limit, not a wrong certificate
-  (the returned controller verifies at 0.5587 ≤ γ = 0.5641). The LMI is never below SLICOT there.
+- **match / above**: γ* against sb10ad's best verified γ (only 9 plants meet its assumptions).
+  Where the LMI is above by more than 1e-4 (AC4, D11 ≠ 0; HE6, JE3) the min-γ solves of the
+  scaling ladder end "optimal" or "inaccurate" above the reference — a solver-accuracy limit, not a
+  wrong certificate: the returned controller verifies at its γ. The LMI is never below SLICOT.
+- **Riccati-started path** (`hinf_output_feedback`, step 2a): where D12 / D21 have full rank and
+  the two Riccati solutions are positive definite, the scaling comes from the plant and two
+  projected SDPs suffice; otherwise (most COMPleib plants: singular D12 or D21) the ladder runs.
 - **infimal**: D12 or D21 rank-deficient (or j-axis zeros): the optimum is not attained, X, Y grow
   without bound; with X, Y ⪯ ρI the LMI returns the infimal γ within the bound, flagged, and the
   controller still verifies. No Riccati reference exists for these (sb10ad's assumptions fail).
@@ -170,10 +173,11 @@ NOTES = """
   (not an optimum), but the controller's γ is certified and verified.
 - **infeasible**: REA4 has an unstable mode that u cannot reach (PBH test): no stabilising
   controller exists, which the method reports before any SDP.
-- **skipped**: dense SDPs with nx ≥ 28 (AC13, JE1, DLR2, EB5, CM2, BDT2, CM3, HF1, NN18) do not fit
-  the time budget of a 2-core machine (nx = 20–24 already takes 1–3 min).
-- Verified norms far below γ* (ROC5, NN10; UWV by 17 %) are singular plants whose infimum is ≈ 0
-  or poorly resolved: γ* and γ are then only certified upper bounds.
+- **timeout after N s**: the plant ran in a forked child process killed after N s of wall-clock
+  time (the machine was shared: load average 7–9 during the run, so wall ≈ 3–4 × CPU time).
+- **not run**: nx > 60 (BDT2, CM3, HF1, NN18), outside the range issue 13 asks for.
+- Verified norms far below γ* (ROC5, NN10; UWV) are singular plants whose infimum is ≈ 0 or
+  poorly resolved: γ* and γ are then only certified upper bounds.
 """
 
 
@@ -228,12 +232,20 @@ def main(argv=None) -> int:
     ap.add_argument("--max-nx", type=int, default=60)
     ap.add_argument("--timeout", type=float, default=600.0, help="wall-clock seconds per plant")
     ap.add_argument("--solver", default="clarabel")
+    ap.add_argument("--from-json", default=None,
+                    help="rewrite the table from the rows of an earlier --json run (no solving)")
     ap.add_argument("--only", default="", help="comma-separated plant names")
     ap.add_argument("--out", default=str(ROOT / "docs" / "compleib_results.md"))
     ap.add_argument("--json", default=None, help="also write the rows as JSON")
     ap.add_argument("--workers", type=int, default=None, help="run on a local Dask cluster of N processes")
     ap.add_argument("--scheduler", default=None, help="run on this Dask scheduler (tcp://HOST:PORT)")
     args = ap.parse_args(argv)
+    if args.from_json:
+        data = json.loads(Path(args.from_json).read_text())
+        if isinstance(data, list):   # a plain list of rows: total = sum of the per-plant times
+            data = {"rows": data, "total_s": sum(r.get("time_s") or 0.0 for r in data)}
+        write_markdown(data["rows"], Path(args.out), data["total_s"])
+        return 0
     plants, refs = load_plants(), load_refs()
     names = [n for n in args.only.split(",") if n] or sorted(plants, key=lambda n: (plants[n]["nx"], n))
     rows, t0 = [None] * len(names), time.perf_counter()
@@ -249,7 +261,7 @@ def main(argv=None) -> int:
     total = time.perf_counter() - t0
     write_markdown(rows, Path(args.out), total)
     if args.json:
-        Path(args.json).write_text(json.dumps(rows, indent=1, default=float))
+        Path(args.json).write_text(json.dumps({"rows": rows, "total_s": total}, indent=1, default=float))
     return 0
 
 
