@@ -12,7 +12,11 @@ model:
   noise: {travel: 1.0e-4, rate: 1.0e-3}
 road: {class: C, speed: 20.0, pade_order: 7, max_section_delay: 0.15, preview: false}
 weights: {acc: 1.0, pitch: 1.0, roll: 1.0, travel: 20.0, tyre: 5.0e-4, force: 5.0e-4}
-synthesis: {method: hinf_of, backoff: 0.01}
+# formulation sgc: the full Scherer–Gahinet–Chilali LMIs at every step. The default "hybrid"
+# path (projected LMIs, max-margin controller at γ_b) returns a different controller at the same
+# γ: 120.5 Hz loop pole at back-off 0.01, and the requirement-driven redesign (back-off 0.1) then
+# gives a_z 0.98 × passive and a worse-than-passive seat Wk (0.636 vs 0.605 m/s²; docs/full_car.md).
+synthesis: {method: hinf_of, backoff: 0.01, formulation: sgc}
 requirements:                   # evaluated independently (check/margins; RMS on the exact-delay road)
   disk_margin: 0.2              # every actuator loop (met: 0.21 rear, 0.83 front)
   multiloop_disk_margin: 0.05   # all four actuators at once (met: 0.088)

@@ -103,7 +103,7 @@ def _requirements_met(rep, path=None):
     return all(r["passed"] for r in reqs)
 
 
-@pytest.mark.slow  # ~1 min CPU (10 min wall on a loaded 2-core machine)
+@pytest.mark.slow  # ~2 min CPU, 200 s wall on a loaded 2-core machine (formulation sgc)
 def test_full_car_hinf_of_problem_exits_0_with_requirements_met_and_beats_passive():
     rep = run(load_problem(PROBLEMS / "full_car_hinf_of.yaml"))
     assert exit_code(rep) == 0 and _requirements_met(rep, PROBLEMS / "full_car_hinf_of.yaml")
