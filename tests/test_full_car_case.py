@@ -44,10 +44,11 @@ def test_full_car_lqr_problem_sdp_gain_equals_riccati_on_30_state_delayed_road_m
     assert rep["active"]["iso2631_wk"]["a_seat_driver_wk"] < rep["passive"]["iso2631_wk"]["a_seat_driver_wk"]
 
 
-def _half(method, preview, **weights):
+def _half(method, preview, requirements=None, **weights):
     return Problem.model_validate({
         "name": "h", "model": {"type": "half_car"}, "weights": weights or None,
-        "road": {"class": "C", "speed": 20.0, "preview": preview}, "synthesis": {"method": method}})
+        "road": {"class": "C", "speed": 20.0, "preview": preview}, "synthesis": {"method": method},
+        "requirements": requirements})
 
 
 def test_rear_axle_preview_lowers_the_lqr_cost_on_the_exact_delay_road():
@@ -122,7 +123,10 @@ def test_half_car_hinf_problem_exits_0_with_requirements_met():
 
 @pytest.mark.slow  # ~1 min wall: state-feedback H∞ on the 16-state half car with preview states
 def test_half_car_state_feedback_hinf_is_verified_against_hamiltonian_and_riccati():
-    rep = run(_half("sf_hinf", True, acc=1.0, pitch=0.5, travel=3.0, tyre=1e-4, force=3e-4))
+    # the minimum-γ gain itself (not the requirement-driven redesign the vehicle defaults would
+    # trigger: its loop poles are far above 100 Hz), so the defaults are dropped
+    free = dict.fromkeys(("disk_margin", "max_pole_hz", "controller_stable"))
+    rep = run(_half("sf_hinf", True, free, acc=1.0, pitch=0.5, travel=3.0, tyre=1e-4, force=3e-4))
     assert exit_code(rep) == 0
     v = rep["verification"]
     assert v["hinf_norm"] <= rep["gamma"] * (1 + 1e-6)
