@@ -147,6 +147,9 @@ def main(argv=None) -> int:
         return 2
     except KeyboardInterrupt:
         return 130
+    except BrokenPipeError:  # output piped into `head` & co.: stop quietly with SIGPIPE's status, as
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # Unix tools do (128 + 13)
+        return 141
     except Exception as err:  # noqa: BLE001 - a one-line internal error beats a traceback for users
         if os.environ.get("LMI_SUSP_DEBUG"):
             raise

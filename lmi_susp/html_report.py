@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .report import controller_rows, rms_unit
+from .report import controller_rows, gamma_opt_label, rms_unit
 
 __all__ = ["render", "write_report"]
 
@@ -53,7 +53,7 @@ def _passed(ok) -> str:
     return '<td class="pass">PASS</td>' if ok else '<td class="fail">FAIL</td>'
 
 
-_DESIGN = [("gamma_opt", "γ* (LMI optimum)"), ("gamma", "γ (certificate)"), ("objective", "objective")]
+_DESIGN = [("gamma_opt", None), ("gamma", "γ (certificate)"), ("objective", "objective")]
 _VERIFY = [("hinf_norm", "verified ‖T_zw‖∞ (Hamiltonian)"), ("h2_norm", "verified ‖T_zw‖₂"),
            ("stable", "closed loop stable"), ("max_real_pole", "max Re(pole) [1/s]"),
            ("lmi_min_eig", "LMI min eigenvalue (rel.)"), ("gamma_gap", "γ gap (γ−‖·‖∞)/γ"),
@@ -71,7 +71,8 @@ def render(report: dict) -> str:
     parts.append(f"<p>model <code>{html.escape(str(report.get('model_type')))}</code>, method "
                  f"<code>{html.escape(str(report.get('method')))}</code>, status "
                  f"<code>{html.escape(str(report.get('status')))}</code>: verification {verdict}</p>")
-    rows = [f"{_text(lab)}{_num(report.get(k), k, 8)}" for k, lab in _DESIGN if report.get(k) is not None]
+    rows = [f"{_text(lab or gamma_opt_label(report))}{_num(report.get(k), k, 8)}" for k, lab in _DESIGN
+            if report.get(k) is not None]
     rows += [f"{_text(lab)}{_num(v.get(k), 'verification.' + k, 8)}" for k, lab in _VERIFY if k in v]
     parts += ["<h2>Design and independent verification</h2>", _table(["quantity", "value"], rows)]
     s = report.get("solver") or {}

@@ -133,7 +133,8 @@ def lmi_report(name: str, plant: GeneralizedPlant, design: Design, verification:
     if verification is None:
         verification = verify(plant, design)
     rep = {"name": name, "method": design.method, "status": design.status,
-           "message": design.message, "gamma_opt": design.gamma_opt, "gamma": design.gamma,
+           "message": design.message, "gamma_opt": design.gamma_opt,
+           "gamma_opt_source": design.info.get("gamma_opt_source"), "gamma": design.gamma,
            "objective": design.objective, "controller": design.controller_dict(),
            "plant": plant.to_dict(),
            "closed_loop": _ss_dict(closed_loop(plant, design)) if design.ok else None,

@@ -220,6 +220,14 @@ def loop_rows(report: dict) -> list[str]:
     return lines
 
 
+def gamma_opt_label(report: dict) -> str:
+    """Row label of γ*: where it came from (``gamma_opt_source``: the LMI's own min-γ optimum, or
+    the Riccati bisection that bracketed it before one LMI certified the back-off level γ)."""
+    if report.get("gamma_opt_source") == "riccati":
+        return "γ* (Riccati optimum)"
+    return "γ* (LMI optimum)"
+
+
 def summary(report: dict) -> str:
     """Readable summary table of a report (what ``lmi-susp solve`` prints)."""
     v = report.get("verification") or {}
@@ -227,7 +235,7 @@ def summary(report: dict) -> str:
     rows = [("problem", report.get("name")), ("model", report.get("model_type")),
             ("method", report.get("method")), ("status", report.get("status"))]
     if report.get("gamma_opt") is not None:
-        rows.append(("γ* (LMI optimum)", _fmt(report["gamma_opt"], 8)))
+        rows.append((gamma_opt_label(report), _fmt(report["gamma_opt"], 8)))
     if report.get("gamma") is not None:
         rows.append(("γ (certificate)", _fmt(report["gamma"], 8)))
     info = report.get("info") or {}

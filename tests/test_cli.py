@@ -92,3 +92,19 @@ def test_failed_verification_exits_1(tmp_path, capsys, monkeypatch):
     monkeypatch.setattr(hinf, "hinf_state_feedback", cheating)
     assert main(["solve", str(ROOT / "problems/quarter_sf_hinf.yaml")]) == 1
     assert "exceeds the certificate" in capsys.readouterr().err
+
+
+def test_output_into_a_closed_pipe_stops_quietly():
+    """``lmi-susp list | head -0``: the reader is gone before the first write; the command stops
+    with SIGPIPE's status 141 and no 'internal error' (nor Python's flush warning) on stderr."""
+    import os
+    import subprocess
+    import sys
+
+    r, w = os.pipe()
+    os.close(r)
+    p = subprocess.run([sys.executable, "-m", "lmi_susp.cli", "list"], stdout=w, stderr=subprocess.PIPE,
+                       text=True, timeout=120)
+    os.close(w)
+    assert p.returncode == 141, p.stderr
+    assert p.stderr == ""
