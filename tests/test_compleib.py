@@ -61,7 +61,7 @@ def test_singular_plants_verified_with_honest_status(data, name):
 def test_oversized_plant_is_skipped_with_reason(data):
     plants, refs = data
     row = compleib_run.run_one("NN18", plants["NN18"], refs.get("NN18", {}), max_nx=130)
-    assert row["status"] == "skipped" and "nx=1006" in row["note"]
+    assert row["status"] == "not run" and "nx = 1006 > 130" in row["note"]
 
 
 @pytest.mark.slow
