@@ -91,3 +91,17 @@ def test_fixed_modes_name_the_uncontrollable_unstable_mode():
     P = GeneralizedPlant.from_matrices(A, [[1.0], [1.0]], [[0.0], [1.0]], [[1.0, 1.0]])
     with pytest.raises(ProblemError, match="not stabilisable"):
         check_stabilisable(P)
+
+
+def test_pbh_judges_a_lightly_damped_mode_by_its_own_accuracy():
+    """COMPleib EB5's case: an uncontrollable mode −1e-7 ± 1j (ζ = 1e-7) beside fast modes is
+    stable (its eigenvalue error bound ~1e-13 ≪ 1e-7), so the plant is stabilisable; the former
+    test ``Re λ ≥ −1e-9·‖A‖`` (‖A‖ = 1e5 here) called it unstable. Its mirror +1e-7 ± 1j is not."""
+    A = np.zeros((4, 4))
+    A[:2, :2] = [[-1e-7, 1.0], [-1.0, -1e-7]]
+    A[2:, 2:] = np.diag([-1e5, -1e5 + 1.0])
+    B = np.array([[0.0], [0.0], [1.0], [1.0]])
+    assert 1e-9 * np.linalg.norm(A, 2) > 1e-7        # the old threshold would have flagged it
+    assert fixed_modes(A, B) == []
+    A[0, 0] = A[1, 1] = 1e-7
+    assert sorted(fixed_modes(A, B), key=lambda z: z.imag) == [1e-7 - 1j, 1e-7 + 1j]

@@ -11,7 +11,7 @@ import numpy as np
 from ..lmi.channels import Channel, channel_system
 from ..lmi.regions import PoleRegion, in_region, pole_margins
 from .norms import h2_norm, hinf_norm
-from .verify import verify
+from .verify import stable_eigenvalues, verify
 
 __all__ = ["check_plants", "robust_verification"]
 
@@ -20,15 +20,16 @@ def check_plants(plants, K, *, hinf: Channel | None = None, h2: Channel | None =
                  region: PoleRegion | None = None) -> dict:
     """Independent check of a gain on a list of plants (vertices or grid points).
 
-    Per plant: closed-loop eigenvalues (``numpy.linalg.eigvals``: stability, region margins),
+    Per plant: closed-loop eigenvalues (stability by :func:`lmi_susp.check.verify.hurwitz`, the
+    same per-eigenvalue test as the nominal verification; region margins),
     H∞ norm of the H∞ channel by Hamiltonian bisection and H2 norm of the H2 channel by the
     Gramian (:mod:`lmi_susp.check.norms`). Returns lists and the worst values.
     """
     out = {"stable": [], "max_real_pole": [], "hinf": [], "h2": [], "in_region": [], "region_margin": []}
     for P in plants:
-        ev = np.linalg.eigvals(P.A - P.B2 @ K)
+        ev, ok = stable_eigenvalues(P.A - P.B2 @ K)
         mx = float(np.max(ev.real))
-        stable = mx < -1e-9 * max(1.0, float(np.max(np.abs(ev))))
+        stable = bool(np.all(ok))
         out["stable"].append(bool(stable))
         out["max_real_pole"].append(mx)
         if hinf is not None:

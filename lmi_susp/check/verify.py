@@ -89,21 +89,31 @@ def hurwitz(A) -> tuple[bool, float]:
     is every eigenvalue with Re λ_i ≥ 0.
     """
     A = np.asarray(A, float)
-    n = A.shape[0]
-    if n == 0:
+    if A.shape[0] == 0:
         return True, -np.inf
+    ev, ok = stable_eigenvalues(A)
+    return bool(np.all(ok)), float(np.max(ev.real))
+
+
+def stable_eigenvalues(A) -> tuple[np.ndarray, np.ndarray]:
+    """The eigenvalues of ``A`` and, for each, whether it is stable by the per-eigenvalue test of
+    :func:`hurwitz` (its own first-order error bound, or the margin relative to the fastest
+    pole). Used by :func:`hurwitz` and by the PBH pre-check
+    (:func:`lmi_susp.lmi.assumptions.fixed_modes`), so a lightly damped mode next to fast ones is
+    judged stable or not by the same rule everywhere."""
+    A = np.asarray(A, float)
+    n = A.shape[0]
     Ab, _ = scipy.linalg.matrix_balance(A, permute=False)
     ev, yl, xr = scipy.linalg.eig(Ab, left=True, right=True)
-    mx = float(np.max(ev.real))
     if not np.all(np.isfinite(ev)):
-        return False, mx
+        return ev, np.zeros(n, bool)
     cos = np.abs(np.sum(yl.conj() * xr, axis=0)) / (np.linalg.norm(yl, axis=0) * np.linalg.norm(xr, axis=0))
     with np.errstate(divide="ignore"):
         kappa = np.where(cos > 0, 1.0 / cos, np.inf)
     bound = np.maximum(100 * n * np.finfo(float).eps * np.linalg.norm(Ab, "fro") * kappa,
                        1e-9 * np.abs(ev))
     tau = 1e-9 * max(1.0, float(np.max(np.abs(ev))))
-    return bool(np.all(ev.real < -np.minimum(bound, tau))), mx
+    return ev, ev.real < -np.minimum(bound, tau)
 
 
 def poles_summary(sys: control.StateSpace) -> tuple[bool, float]:

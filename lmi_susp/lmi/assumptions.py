@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..check.verify import stable_eigenvalues
 from ..errors import ProblemError
 
 __all__ = ["fixed_modes", "stabilisability_defect", "check_stabilisable"]
@@ -27,9 +28,12 @@ def fixed_modes(A, B, outside=None, tol: float = 1e-9) -> list:
     A : (n, n) array_like
     B : (n, m) array_like
     outside : callable, optional
-        ``outside(λ) -> bool``: λ must be moved. Default: ``Re λ ≥ −tol·scale`` (not stable).
+        ``outside(λ) -> bool``: λ must be moved. Default: every eigenvalue that is not stable by
+        :func:`lmi_susp.check.verify.stable_eigenvalues` (its own error bound — a lightly damped
+        mode next to fast ones, e.g. COMPleib EB5's −4e-5 ± 400j, is stable; the former
+        ``Re λ ≥ −tol·‖A‖`` called it unstable and the plant non-stabilisable).
     tol : float
-        Relative tolerance of the rank test and of the default stability test.
+        Relative tolerance of the rank test.
 
     Returns
     -------
@@ -46,12 +50,12 @@ def fixed_modes(A, B, outside=None, tol: float = 1e-9) -> list:
     B = np.asarray(B, float).reshape(n, -1)
     scale = max(1.0, np.linalg.norm(A, 2), np.linalg.norm(B, 2) if B.size else 0.0)
     if outside is None:
-        def outside(lam):
-            return lam.real >= -tol * scale
+        ev, stable = stable_eigenvalues(A)
+        moved = ev[~stable]
+    else:
+        moved = [lam for lam in np.linalg.eigvals(A) if outside(lam)]
     bad = []
-    for lam in np.linalg.eigvals(A):
-        if not outside(lam):
-            continue
+    for lam in moved:
         sv = np.linalg.svd(np.hstack([A - lam * np.eye(n), B]), compute_uv=False)
         if sv[-1] <= tol * scale:
             bad.append(complex(lam))
