@@ -21,6 +21,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as sla
 
+from ..lmi.linesearch import bisect_level
 from ..plant import GeneralizedPlant, state_balancing
 
 
@@ -163,18 +164,4 @@ def _bisect_game(A, B1, B2, C1, D11, D12, rtol, gamma_max):
         R = D1.T @ D1 - sla.block_diag(g * g * np.eye(nw), np.zeros((B2.shape[1],) * 2))
         return _game_riccati_ok(A, B, Q, S, R)
 
-    hi = gamma_max or max(1.0, 2 * lo)
-    for _ in range(200):
-        if ok(hi):
-            break
-        lo, hi = hi, 2 * hi
-    else:
-        raise ValueError("no finite state-feedback H∞ level found (plant not stabilisable?)")
-    lo = max(lo, 1e-14 * hi)
-    while hi - lo > rtol * hi:
-        mid = np.sqrt(lo * hi) if lo > 0 else 0.5 * hi
-        if ok(mid):
-            hi = mid
-        else:
-            lo = mid
-    return hi
+    return bisect_level(ok, lo, gamma_max, rtol)[1]

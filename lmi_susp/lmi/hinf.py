@@ -51,8 +51,8 @@ from .hinf_riccati import riccati_bracket, riccati_certificate
 from .mixed import state_feedback_program
 from .regions import PoleRegion
 from .size import check_dimensions
-from .solve import solve, solve_path
-from .status import FAILED, INACCURATE, OPTIMAL, SOLVED
+from .solve import accept_strict, solve, solve_path
+from .status import FAILED, OPTIMAL, SOLVED
 
 __all__ = ["hinf_bound", "hinf_state_feedback", "fixed_level_state_feedback",
            "riccati_state_feedback", "brl_matrix"]
@@ -356,17 +356,12 @@ def _level_solve(Ps, level: float, kinds, solver: str, label: str) -> dict:
         Xv = sym(X.value)
         return {"brl": _sf_brl(Ps, Xv, Y.value, level), "X>0": -Xv}
 
-    accepted = {}
-
-    def accept(inf):
-        if inf.status == OPTIMAL:
-            return True
+    def strictly_feasible():
         mats = numeric()
-        if inf.status == INACCURATE and mats is not None and holds(mats, strict=True):
-            inf.attempts.append("point accepted: every LMI strictly feasible when re-evaluated")
-            accepted["strict"] = True
-            return True
-        return False
+        return mats is not None and holds(mats, strict=True)
+
+    accepted = {}
+    accept = accept_strict(strictly_feasible, accepted)
 
     k, info_b, rec = solve_path([(f"{label}LMI at the Riccati level ({kd})", (lambda kd=kd: problem(kd)), {})
                                  for kd in kinds], solver, accept=accept)

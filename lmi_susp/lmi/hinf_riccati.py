@@ -34,6 +34,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from .blocks import sym
+from .linesearch import bisect_level
 
 __all__ = ["game_riccati", "riccati_bracket", "riccati_certificate"]
 
@@ -137,21 +138,7 @@ def riccati_bracket(P, rtol: float = 1e-9, gamma_max: float | None = None):
     D12, D11 = P.D12, P.D11
     Pperp = np.eye(D12.shape[0]) - D12 @ np.linalg.pinv(D12)
     lo = float(np.linalg.norm(Pperp @ D11, 2)) if D11.size else 0.0
-    hi = gamma_max or max(1.0, 2.0 * lo)
-    for _ in range(200):
-        if game_riccati(P, hi) is not None:
-            break
-        lo, hi = hi, 2.0 * hi
-    else:
-        raise ValueError("no finite state-feedback H∞ level found (plant not stabilisable?)")
-    lo = max(lo, 1e-14 * hi)
-    while hi - lo > rtol * hi:
-        mid = np.sqrt(lo * hi)
-        if game_riccati(P, mid) is not None:
-            hi = mid
-        else:
-            lo = mid
-    return float(lo), float(hi)
+    return bisect_level(lambda g: game_riccati(P, g) is not None, lo, gamma_max, rtol)
 
 
 def riccati_certificate(P, gamma: float, eps=(1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 1e-5, 1e-6, 1e-8)):

@@ -1,6 +1,7 @@
-"""Scalar line search of the dilated / finite-frequency programs: a grid, then golden section.
+"""Scalar searches: the grid + golden section of the dilated / finite-frequency programs, and the
+level bisection of the Riccati γ brackets.
 
-The objective (the SDP optimum as a function of the dilation scalar ε, in log coordinates) is
+:func:`grid_golden`: the objective (the SDP optimum as a function of the dilation scalar ε, in log coordinates) is
 unimodal in practice but not provably so; the grid brackets the best point and golden-section
 search refines the bracket around it (Kiefer 1953). ``f`` is called at every point tried and
 should cache its results (each call is an SDP solve).
@@ -10,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["grid_golden"]
+__all__ = ["grid_golden", "bisect_level"]
 
 _GOLD = (np.sqrt(5.0) - 1.0) / 2.0
 
@@ -62,3 +63,46 @@ def grid_golden(f, grid, iters: int):
             b = lo + _GOLD * (hi - lo)
     best = min(tried, key=tried.get)
     return best, tried[best]
+
+
+def bisect_level(ok, lo: float, gamma_max: float | None = None, rtol: float = 1e-10) -> tuple[float, float]:
+    """The smallest level γ with ``ok(γ)``, for a predicate that is false below γ* and true above.
+
+    ``hi`` starts at ``gamma_max`` (or ``max(1, 2·lo)``) and doubles (``lo`` following) until
+    ``ok(hi)``, at most 200 times; then geometric bisection ``mid = √(lo·hi)`` until
+    ``hi − lo ≤ rtol·hi``, with ``lo`` floored at ``1e-14·hi`` (γ* = 0 still ends). Used by the
+    synthesis-side bracket (:func:`lmi_susp.lmi.hinf_riccati.riccati_bracket`, scipy's CARE as the
+    predicate) and the verifier's reference (:func:`lmi_susp.check.riccati.hinf_sf_gamma`, its own
+    Hamiltonian game-Riccati test): the search is shared, the predicates stay independent.
+
+    Returns
+    -------
+    (float, float)
+        ``(lo, hi)``: ``ok(hi)`` holds, ``ok`` failed at ``lo`` (or ``lo`` is the lower bound given).
+
+    Raises
+    ------
+    ValueError
+        ``ok`` false up to ``2²⁰⁰·hi``.
+
+    Examples
+    --------
+    >>> lo, hi = bisect_level(lambda g: g >= 0.7071, 0.0)
+    >>> round(hi, 4), hi - lo <= 1e-10 * hi
+    (0.7071, True)
+    """
+    hi = gamma_max or max(1.0, 2.0 * lo)
+    for _ in range(200):
+        if ok(hi):
+            break
+        lo, hi = hi, 2.0 * hi
+    else:
+        raise ValueError("no finite state-feedback H∞ level found (plant not stabilisable?)")
+    lo = max(lo, 1e-14 * hi)
+    while hi - lo > rtol * hi:
+        mid = np.sqrt(lo * hi)
+        if ok(mid):
+            hi = mid
+        else:
+            lo = mid
+    return float(lo), float(hi)

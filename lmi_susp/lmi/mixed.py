@@ -73,8 +73,8 @@ from .blocks import EPS, STRICT, gain, holds, min_gain_constraints, sym
 from .channels import Channel, apply_scaling, channel, check_vertices, h2_factor, hinf_factor
 from .regions import PoleRegion, check_attainable, region_matrices
 from .size import check_dimensions
-from .solve import solve_path
-from .status import FAILED, INACCURATE, OPTIMAL, SOLVED
+from .solve import accept_strict, solve_path
+from .status import FAILED, OPTIMAL, SOLVED
 
 
 def _lmis(Vs, X, Y, Z, g, hinf: Channel | None, h2: Channel | None, region: PoleRegion | None):
@@ -253,16 +253,7 @@ def _passes(S: Scaling, vertices, nominal, hinf, h2, gamma, region, cinf, c2, so
 
     kinds = ["min_gain", "margin"] if backoff_objective == "min_gain" else [backoff_objective]
     accepted = {}
-
-    def accept(inf):
-        if inf.status == OPTIMAL:
-            return True
-        if inf.status == INACCURATE and strictly_feasible():
-            # the solver stopped early, but its point is a valid certificate
-            inf.attempts.append("point accepted: every LMI strictly feasible when re-evaluated")
-            accepted["strict"] = True
-            return True
-        return False
+    accept = accept_strict(strictly_feasible, accepted)
 
     k, info_b, rec_b = solve_path([(f"back-off ({kd})", (lambda kd=kd: backoff_problem(kd)), {})
                                    for kd in kinds], solver, accept=accept)

@@ -97,6 +97,23 @@ def tightening(solver: str) -> list[dict]:
     return [{"tol_gap_abs": t, "tol_gap_rel": t, "tol_feas": t} for t in (1e-11, 1e-10)] + [{}]
 
 
+def accept_strict(strictly_feasible, accepted: dict):
+    """An ``accept`` for :func:`solve_path`: a step ends the path when it is optimal, or when it
+    ended inaccurate at a point whose LMIs ``strictly_feasible()`` says hold strictly when
+    re-evaluated in numpy — the solver stopped early, but its point is a valid certificate. Such
+    an acceptance is recorded in the step's attempts and as ``accepted["strict"] = True``."""
+    def accept(inf):
+        if inf.status == OPTIMAL:
+            return True
+        if inf.status == INACCURATE and strictly_feasible():
+            inf.attempts.append("point accepted: every LMI strictly feasible when re-evaluated")
+            accepted["strict"] = True
+            return True
+        return False
+
+    return accept
+
+
 def solve_path(path, solver: str = "clarabel", *, accept=None):
     """Try the steps of ``path`` in turn until one is accepted; record every attempt.
 
