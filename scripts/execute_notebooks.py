@@ -29,7 +29,9 @@ def execute(path: Path, timeout: int = 1800) -> float:
 def main(argv: list[str]) -> int:
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     os.environ.setdefault("OMP_NUM_THREADS", "1")
-    os.environ.setdefault("MPLBACKEND", "module://matplotlib_inline.backend_inline")
+    # forced, not defaulted: an exported MPLBACKEND=Agg (as for the test suite) would store the
+    # notebooks without their figures
+    os.environ["MPLBACKEND"] = "module://matplotlib_inline.backend_inline"
     paths = [Path(a) for a in argv] or sorted((ROOT / "notebooks").glob("*.ipynb"))
     failed = 0
     for p in paths:
