@@ -328,6 +328,7 @@ class OFConstrainedOpts(SFConstrainedOpts):
     rho: float = Field(1e6, gt=1, lt=1e12)
     max_backoff: float = Field(100.0, gt=0, lt=1e6)
     measurement_noise: MeasurementNoiseOpts = MeasurementNoiseOpts()
+    pole_region: PoleRegionOpts | None = None
 
 
 # --- adapters --------------------------------------------------------------------------------------
@@ -521,9 +522,13 @@ def _of_constrained(plant, o: OFConstrainedOpts, solver, vertices):
     from .lmi.of_constrained import constrained_hinf_output_feedback
 
     E = o.disturbance_energy()
-    return _with_binding(lambda pk: constrained_hinf_output_feedback(
+    region = o.pole_region.region() if o.pole_region else None
+    d = _with_binding(lambda pk: constrained_hinf_output_feedback(
         plant, pk, E, solver=solver, backoff=o.backoff, scaling=o.scaling, eps=o.eps, rho=o.rho,
-        max_backoff=o.max_backoff), dict(o.constraints))
+        max_backoff=o.max_backoff, pole_region=region), dict(o.constraints))
+    if region is not None:  # verify checks the region on the closed loop, independently
+        d.info["pole_region"] = o.pole_region.model_dump()
+    return d
 
 
 register(Method("lqr", "LQR as an SDP (Clarabel), gain cross-checked against Riccati", LQROpts, _lqr,

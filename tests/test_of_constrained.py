@@ -257,3 +257,26 @@ def test_infeasible_limits_exit_1_naming_the_binding_ones(tmp_path, capsys):
     out = capsys.readouterr()
     text = out.out + out.err
     assert "infeasible" in text and "binding" in text and "susp_defl" in text
+
+
+def test_pole_region_places_every_closed_loop_pole_and_keeps_the_limits(design):
+    """SGC's pole-region LMI on the same Lyapunov pair: a disk of radius 2π·10 Hz (the design
+    without it has loop poles up to ~18 Hz) holds every pole of the LFT-closed loop (plant and
+    controller states; numpy eigenvalues), the limits still hold by Gramian and bump, and γ*
+    can only rise; ``verify`` re-checks the region from the report's own closed loop."""
+    from lmi_susp.check.verify import verify
+    from lmi_susp.lmi.regions import PoleRegion
+
+    free = np.linalg.eigvals(np.asarray(PLANT.sys.lft(design.controller, ny=PLANT.ny, nu=PLANT.nu).A))
+    r = 2 * np.pi * 10.0
+    assert np.max(np.abs(free)) > r                     # the region is active
+    d = constrained_hinf_output_feedback(PLANT, LIMITS, E, pole_region=PoleRegion(radius=r))
+    assert d.ok, d.message
+    cl = PLANT.sys.lft(d.controller, ny=PLANT.ny, nu=PLANT.nu)
+    A, B, C, D = (np.asarray(M, float) for M in (cl.A, cl.B, cl.C, cl.D))
+    ev = np.linalg.eigvals(A)
+    assert np.max(ev.real) < 0 and np.max(np.abs(ev)) < r
+    _limits_hold(A, B, C, D, PLANT.z_names)
+    assert d.gamma_opt >= design.gamma_opt * (1 - 1e-6)
+    d.info["pole_region"] = {"alpha": None, "radius": r, "center": 0.0, "zeta_min": None}
+    assert verify(PLANT, d)["in_pole_region"]

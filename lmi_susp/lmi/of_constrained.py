@@ -75,6 +75,7 @@ from .assumptions import stabilisability_defect
 from .blocks import brl_matrix, sym
 from .energy_peak import split_outputs
 from .hinf_output import _balance_xy, _remove_d22, build_lmis, reconstruct, restore_d22
+from .regions import in_region, pole_margins, region_matrices
 from .solve import solve
 from .status import FAILED, INFEASIBLE, OPTIMAL, SOLVED
 
@@ -132,15 +133,30 @@ def _scaled_rows(F: GeneralizedPlant, rows, c: float) -> GeneralizedPlant:
                                           z=F.z_names, y=F.y_names, states=F.state_names)
 
 
+def region_lmis(F: GeneralizedPlant, v: dict, region) -> dict:
+    """Pole-region LMIs of the closed loop in the SGC variables (SGC 1997, Sec. III-C): with the
+    congruence ``Π₁`` of the change of variables, ``Π₁ᵀ 𝒫 𝒜 Π₁ = [[AY + B₂Ĉ, A + B₂D̂C₂],
+    [Â, XA + B̂C₂]]`` and ``Π₁ᵀ 𝒫 Π₁ = [[Y, I], [I, X]]``, so the Chilali–Gahinet matrix
+    ``M_D(𝒫𝒜, 𝒫)`` of :func:`lmi_susp.lmi.regions.region_matrices` becomes affine in the SGC
+    variables; ``≺ 0`` places every closed-loop pole (plant and controller states) in ``region``,
+    with the same Lyapunov pair as the H∞ and peak LMIs. Returns ``{f"region_{kind}": M}``."""
+    X, Y, Ah, Bh, Ch, Dh = (v[k] for k in ("X", "Y", "Ah", "Bh", "Ch", "Dh"))
+    A, B2, C2, In = F.A, F.B2, F.C2, np.eye(F.n)
+    AA = cp.bmat([[A @ Y + B2 @ Ch, A + B2 @ Dh @ C2], [Ah, X @ A + Bh @ C2]])
+    XY = cp.bmat([[Y, In], [In, X]])
+    return {f"region_{k}": sym(M) for k, M in region_matrices(AA, XY, region).items()}
+
+
 def build_constrained_lmis(F: GeneralizedPlant, perf, cons, mu=None, *, mode: str = "free",
-                           eps: float = 1e-7, rho: float = 1e6):
+                           eps: float = 1e-7, rho: float = 1e6, region=None):
     """cvxpy program of the module docstring on the normalised plant ``F`` (``D22 = 0``; w at
     unit energy, each limited row divided by its limit).
 
     ``mu=None``: minimise μ; a number: maximise the common margin ``t`` (every LMI ``⪯ −tI``,
     ``t ≤ 1``) at that level. Returns ``(problem, variables)``: the variables of
     :func:`lmi_susp.lmi.hinf_output.build_lmis` plus ``mu``, ``t``, ``Lmu`` and ``peaks``
-    (name → the negated peak matrix, ⪯ 0); constraints may be added before solving.
+    (name → the negated peak matrix, ⪯ 0) and ``regions`` (:func:`region_lmis`, when
+    ``region`` is given); constraints may be added before solving.
     """
     sp = F.with_signals(z=[F.z_names[i] for i in perf])
     _, v = build_lmis(sp, 1.0, eps=eps, rho=rho)
@@ -161,7 +177,8 @@ def build_constrained_lmis(F: GeneralizedPlant, perf, cons, mu=None, *, mode: st
         eqs = [Dh == 0]
     elif mode == "affine":
         eqs = [F.D11[i:i + 1] + F.D12[i:i + 1] @ Dh @ F.D21 == 0 for i in _rows_needing(F, cons)]
-    mats = [Lmu, v["Lxy"]] + list(peaks.values())
+    regions = region_lmis(F, v, region) if region is not None and not region.empty else {}
+    mats = [Lmu, v["Lxy"]] + list(peaks.values()) + list(regions.values())
     bounds = [X << rho * In, Y << rho * In]
     if mu is None:
         cons_ = [M << -eps * np.eye(M.shape[0]) for M in mats] + [m >= 0] + bounds + eqs
@@ -171,7 +188,7 @@ def build_constrained_lmis(F: GeneralizedPlant, perf, cons, mu=None, *, mode: st
         t = cp.Variable(name="t")
         cons_ = [M << -t * np.eye(M.shape[0]) for M in mats] + [t <= 1.0] + bounds + eqs
         prob = cp.Problem(cp.Maximize(t), cons_)
-    v.update(mu=m, t=t, Lmu=Lmu, peaks=peaks)
+    v.update(mu=m, t=t, Lmu=Lmu, peaks=peaks, regions=regions)
     return prob, v
 
 
@@ -190,40 +207,42 @@ def _normalised(P0: GeneralizedPlant, cons, peaks: dict, energy: float, scaling:
     return F, S, rw
 
 
-def _min_mu(F, perf, cons, mode, solver, eps, rho, label, attempts):
-    prob, v = build_constrained_lmis(F, perf, cons, None, mode=mode, eps=eps, rho=rho)
+def _min_mu(F, perf, cons, mode, solver, eps, rho, label, attempts, region):
+    prob, v = build_constrained_lmis(F, perf, cons, None, mode=mode, eps=eps, rho=rho, region=region)
     si = solve(prob, solver)
     attempts.append(f"{label}: {si.status}")
     mu = None if v["mu"].value is None else float(v["mu"].value)
     return si, mu, v
 
 
-def _phase1(F, perf, cons, mode, solver, eps, rho, attempts):
+def _phase1(F, perf, cons, mode, solver, eps, rho, attempts, region):
     """min μ on ``F``, on ``F`` with the performance rows normalised by ``1/√μ̃``, and in the
     X/Y-balanced coordinates of that solution. Returns ``(status, μ̃*, cz, plant, infos)``
     with ``μ(plant) = cz² μ(F)``."""
-    si, mu, _ = _min_mu(F, perf, cons, mode, solver, eps, rho, "min μ", attempts)
+    si, mu, _ = _min_mu(F, perf, cons, mode, solver, eps, rho, "min μ", attempts, region)
     infos = [si]
     if si.status not in SOLVED or mu is None or mu <= 0:
         return si.status, None, 1.0, F, infos
     cz = 1.0 / np.sqrt(mu)
     F1 = _scaled_rows(F, perf, cz)
-    s1, mu1, v1 = _min_mu(F1, perf, cons, mode, solver, eps, rho, f"min μ, z_p × {cz:.3g}", attempts)
+    s1, mu1, v1 = _min_mu(F1, perf, cons, mode, solver, eps, rho, f"min μ, z_p × {cz:.3g}", attempts,
+                          region)
     infos.append(s1)
     best = (s1.status, mu1, F1) if s1.status in SOLVED and mu1 is not None else (si.status, mu * cz * cz, F1)
     F2 = _balance_xy(F1, v1) if s1.status in SOLVED else None
     if F2 is not None:
-        s2, mu2, _ = _min_mu(F2, perf, cons, mode, solver, eps, rho, "min μ, X/Y-balanced", attempts)
+        s2, mu2, _ = _min_mu(F2, perf, cons, mode, solver, eps, rho, "min μ, X/Y-balanced", attempts,
+                             region)
         infos.append(s2)
         if s2.status == OPTIMAL and mu2 is not None and (best[0] != OPTIMAL or mu2 <= best[1]):
             best = (s2.status, mu2, F2)
     return best[0], best[1], cz, best[2], infos
 
 
-def _certify(F, perf, cons, mu_b, mode, solver, eps, rho):
+def _certify(F, perf, cons, mu_b, mode, solver, eps, rho, region=None):
     """Max-margin point at ``μ_b``, reconstruction and the numpy certificate of the closed loop
     (module docstring). Returns ``(K̃ or None, lmis, info, SolverInfo, message)``."""
-    prob, v = build_constrained_lmis(F, perf, cons, mu_b, mode=mode, eps=eps, rho=rho)
+    prob, v = build_constrained_lmis(F, perf, cons, mu_b, mode=mode, eps=eps, rho=rho, region=region)
     si = solve(prob, solver)
     t = v["t"].value
     if si.status not in SOLVED or t is None or float(t) <= 0:
@@ -250,6 +269,7 @@ def _certify(F, perf, cons, mu_b, mode, solver, eps, rho):
     lmis = {"hinf_sgc_mu": sym(np.asarray(v["Lmu"].value, float)),
             "xy_coupling": sym(np.asarray(v["Lxy"].value, float)),
             **{f"peak_{k}": sym(np.asarray(P.value, float)) for k, P in v["peaks"].items()},
+            **{k: sym(np.asarray(M.value, float)) for k, M in v["regions"].items()},
             "closed_loop_brl": L_cl, "closed_loop_P": -Pcl}
     poles = np.linalg.eigvals(Acl)
     info = {"margin_t": float(t), "cond_I_minus_XY": float(np.linalg.cond(np.eye(n) - X @ Y)),
@@ -267,6 +287,8 @@ def _certify(F, perf, cons, mu_b, mode, solver, eps, rho):
         bad.append(f"BRL max eig {info['closed_loop_brl_max_eig']:.3g}")
     if any(r > 1 + 1e-7 for r in ratios.values()):
         bad.append("peak bound / limit " + ", ".join(f"{k} {r:.6g}" for k, r in ratios.items()))
+    if v["regions"] and not in_region(poles, region):
+        bad.append(f"closed-loop poles outside the pole region {pole_margins(poles, region)}")
     if info["constrained_feedthrough"] > 1e-9:
         bad.append(f"feedthrough to a limited output {info['constrained_feedthrough']:.3g}")
     if bad:
@@ -277,7 +299,7 @@ def _certify(F, perf, cons, mu_b, mode, solver, eps, rho):
 def constrained_hinf_output_feedback(P: GeneralizedPlant, peaks: dict, energy: float, *,
                                      solver: str = "clarabel", backoff: float = 0.01,
                                      scaling: str = "auto", eps: float = 1e-7, rho: float = 1e6,
-                                     max_backoff: float = 100.0) -> Design:
+                                     max_backoff: float = 100.0, pole_region=None) -> Design:
     """Minimum-γ output-feedback H∞ with energy-to-peak limits (module docstring); ``u = K(s) y``.
 
     Parameters
@@ -294,6 +316,9 @@ def constrained_hinf_output_feedback(P: GeneralizedPlant, peaks: dict, energy: f
         As :func:`lmi_susp.lmi.hinf_output.hinf_output_feedback` (backoff > 0: the returned
         controller is certified at ``γ_b = (1 + backoff)γ*``, escalated ×10 up to
         ``max_backoff`` when that level has no strict margin).
+    pole_region : PoleRegion, optional
+        Every closed-loop pole (plant and controller states) in this LMI region
+        (:func:`region_lmis`, the same Lyapunov pair: part of the multi-objective design).
 
     Returns
     -------
@@ -332,7 +357,7 @@ def constrained_hinf_output_feedback(P: GeneralizedPlant, peaks: dict, energy: f
     b, K0, c, msg, lmis, info2, si2 = backoff, None, None, "", {}, {}, None
 
     def certify(c, b):
-        res = _certify(c["F"], perf, cons, c["mu"] * (1 + b) ** 2, mode, solver, eps, rho)
+        res = _certify(c["F"], perf, cons, c["mu"] * (1 + b) ** 2, mode, solver, eps, rho, pole_region)
         solves.append(res[3])
         attempts.append(f"[{c['S'].method}] certify at (1+{b:g})γ*: {res[3].status}"
                         + (f" ({res[4]})" if res[4] else ""))
@@ -345,7 +370,7 @@ def constrained_hinf_output_feedback(P: GeneralizedPlant, peaks: dict, energy: f
             continue
         tried.add(S.method)
         att = []
-        status, mu, cz, Fc, infos = _phase1(F, perf, cons, mode, solver, eps, rho, att)
+        status, mu, cz, Fc, infos = _phase1(F, perf, cons, mode, solver, eps, rho, att, pole_region)
         attempts += [f"[{S.method}] {a}" for a in att]
         solves += infos
         statuses.append(status)
