@@ -395,6 +395,20 @@ def _regularised_gramian(A, B):
     return W + (1e-10 * max(ev.max(), 1e-300)) * np.eye(n)
 
 
+def ss_matrices(sys) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``(A, B, C, D)`` of a python-control system (a transfer function is realised first) as
+    2-D float arrays of consistent shapes, also for a static gain (``A`` is 0 × 0).
+
+    >>> A, B, C, D = ss_matrices(control.tf([1], [1, 1]))
+    >>> A.shape, B.shape, C.shape, D.shape
+    ((1, 1), (1, 1), (1, 1), (1, 1))
+    """
+    sys = control.ss(sys)
+    n, m, p = sys.nstates, sys.ninputs, sys.noutputs
+    return (np.asarray(sys.A, float).reshape(n, n), np.asarray(sys.B, float).reshape(n, m),
+            np.asarray(sys.C, float).reshape(p, n), np.asarray(sys.D, float).reshape(p, m))
+
+
 def state_balancing(A, B, C, method: str = "auto", max_cond: float = 1e6):
     """State similarity ``x = T x̃`` that balances ``(A, B, C)``; returns ``(T, T⁻¹, method_used)``.
 

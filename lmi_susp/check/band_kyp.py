@@ -37,23 +37,18 @@ this (P, Q) from the Schur complement ``μ₀ = λ_max(M_ww⁰ − M_wx M_xx⁻�
 
 from __future__ import annotations
 
-import control
 import cvxpy as cp
 import numpy as np
 import scipy.linalg as sla
 
 from ..lmi.solve import solve
+from ..plant import ss_matrices
 from ..lmi.status import SOLVED
 
 __all__ = ["band_kyp_level", "band_kyp_lmi"]
 
 #: margins δ of ``M_xx ⪯ −δI`` tried in turn for the numpy-checked certificate (data scaled to μ* ≈ 1)
 MARGINS = (1e-9, 1e-8, 1e-7, 1e-6)
-
-
-def _abcd(sys):
-    sys = control.ss(sys)
-    return tuple(np.atleast_2d(np.asarray(M, float)) for M in (sys.A, sys.B, sys.C, sys.D))
 
 
 def band_kyp_lmi(A, B, C, D, w1: float, w2: float, P, Q, mu):
@@ -97,7 +92,7 @@ def _balancing(A, B, C):
 
 def _conditioned(sys, w1, w2):
     """Frequency-normalised (``s = ω₀s̃``, ``ω₀ = √(ω₁ω₂)``), balanced ``(A, B, C, D)`` and band."""
-    A, B, C, D = _abcd(sys)
+    A, B, C, D = ss_matrices(sys)
     w0 = np.sqrt(w1 * w2)
     A, B = A / w0, B / w0
     T, Ti = _balancing(A, B, C)

@@ -15,10 +15,11 @@
 
 from __future__ import annotations
 
-import control
 import numpy as np
 import scipy.linalg as sla
 from scipy.optimize import minimize_scalar
+
+from ..plant import ss_matrices
 
 __all__ = ["bump_energy", "bump_velocity", "energy_peak_bounds", "worst_case_input",
            "simulate_peaks", "band_hinf", "settling_time", "bump_response", "check_constraints"]
@@ -40,15 +41,10 @@ def bump_velocity(t, height: float, length: float, speed: float):
     return np.where(inside, height * np.pi * speed / length * np.sin(2 * np.pi * speed * t / length), 0.0)
 
 
-def _abcd(sys):
-    sys = control.ss(sys)
-    return tuple(np.atleast_2d(np.asarray(M, float)) for M in (sys.A, sys.B, sys.C, sys.D))
-
-
 def energy_peak_bounds(sys, energy: float) -> np.ndarray:
     """``sqrt(E · C_i W_c C_iᵀ)`` per output ``i`` of a stable ``sys`` with ``D = 0``, where
     ``A W_c + W_c Aᵀ + B Bᵀ = 0`` (scipy Lyapunov solver)."""
-    A, B, C, D = _abcd(sys)
+    A, B, C, D = ss_matrices(sys)
     if np.max(np.linalg.eigvals(A).real) >= 0:
         raise ValueError("energy-to-peak bound needs a stable system")
     if np.any(D != 0):
@@ -64,7 +60,7 @@ def worst_case_input(sys, i: int, energy: float, t):
     trapezoidal rule); then ``z_i(T) = sqrt(E · C_i W(T) C_iᵀ)`` → the Gramian bound as T → ∞.
     Returns an array ``(len(t), n_w)``; ``t`` must be uniform (the adjoint state
     ``e^{Aᵀ(T−s)} C_iᵀ`` is propagated backwards by powers of ``e^{Aᵀh}``)."""
-    A, B, C, _ = _abcd(sys)
+    A, B, C, _ = ss_matrices(sys)
     t = np.asarray(t, float)
     h = t[1] - t[0]
     if not np.allclose(np.diff(t), h, rtol=1e-9, atol=0):
@@ -82,7 +78,7 @@ def worst_case_input(sys, i: int, energy: float, t):
 def settling_time(sys, factor: float = 12.0) -> float:
     """``factor / min |Re λ|`` [s]: a horizon after which a stable response has decayed by
     ``e^{−factor}``."""
-    A = _abcd(sys)[0]
+    A = ss_matrices(sys)[0]
     return factor / float(np.min(np.abs(np.linalg.eigvals(A).real)))
 
 
@@ -90,7 +86,7 @@ def simulate_peaks(sys, t, w) -> tuple[np.ndarray, np.ndarray]:
     """``(peaks, y)``: ``max_t |y_i(t)|`` per output and the response ``y`` (outputs × time) of
     ``sys`` from rest to the input samples ``w`` (time × inputs, or 1-D) on the uniform grid
     ``t``, by the exact discretisation of a piecewise-linear input (first-order hold)."""
-    A, B, C, D = _abcd(sys)
+    A, B, C, D = ss_matrices(sys)
     t = np.asarray(t, float)
     w = np.asarray(w, float).reshape(len(t), -1)
     h = t[1] - t[0]
@@ -123,7 +119,7 @@ def band_hinf(sys, f_lo: float, f_hi: float, points: int = 2000) -> tuple[float,
     log-spaced sweep of ``points`` frequencies (end points included), then a bounded scalar
     search between the neighbours of the best sample. ``f_hi = inf`` sweeps up to
     100 × the largest pole magnitude (a whole-frequency check)."""
-    abcd = _abcd(sys)
+    abcd = ss_matrices(sys)
     if not np.isfinite(f_hi):
         lam = np.abs(np.linalg.eigvals(abcd[0]))
         f_hi = 100 * max(float(lam.max()) if lam.size else 1.0, 1.0) / (2 * np.pi)
@@ -149,7 +145,7 @@ def bump_response(sys, height: float, length: float, speed: float, points: int =
     T = max(settling_time(sys), 2 * length / speed)
     t = np.linspace(0.0, T, max(points, int(np.ceil(400 * T * speed / length)) + 1))
     w = bump_velocity(t, height, length, speed)
-    u = np.zeros((len(t), _abcd(sys)[1].shape[1]))
+    u = np.zeros((len(t), ss_matrices(sys)[1].shape[1]))
     u[:, 0] = w
     peaks, y = simulate_peaks(sys, t, u)
     return t, w, peaks, y

@@ -58,19 +58,12 @@ import control
 import numpy as np
 import scipy.linalg as sla
 
-from ..plant import GeneralizedPlant
+from ..plant import GeneralizedPlant, ss_matrices
 from .norms import hinf_norm
 
 __all__ = ["input_loop", "output_loop", "sensitivity", "disk_interval", "disk_margins",
            "multiloop_disk_margin", "classical_margins", "loop_poles", "controller_summary",
            "loop_checks"]
-
-
-def _mats(sys):
-    n = sys.nstates
-    return (np.asarray(sys.A, float).reshape(n, n), np.asarray(sys.B, float).reshape(n, sys.ninputs),
-            np.asarray(sys.C, float).reshape(sys.noutputs, n),
-            np.asarray(sys.D, float).reshape(sys.noutputs, sys.ninputs))
 
 
 def input_loop(plant: GeneralizedPlant, controller) -> control.StateSpace:
@@ -86,7 +79,7 @@ def input_loop(plant: GeneralizedPlant, controller) -> control.StateSpace:
     if not isinstance(controller, control.StateSpace):
         K = np.atleast_2d(np.asarray(controller, float))
         return control.ss(A, B2, K, np.zeros((plant.nu, plant.nu)))
-    Ak, Bk, Ck, Dk = _mats(controller)
+    Ak, Bk, Ck, Dk = ss_matrices(controller)
     C2, D22 = plant.C2, plant.D22
     n, nk = plant.n, Ak.shape[0]
     AL = np.block([[A, np.zeros((n, nk))], [Bk @ C2, Ak]])
@@ -98,7 +91,7 @@ def input_loop(plant: GeneralizedPlant, controller) -> control.StateSpace:
 def output_loop(plant: GeneralizedPlant, controller: control.StateSpace) -> control.StateSpace:
     """Return ratio ``L_out = −P₂₂ K`` at the plant output (dynamic output feedback only),
     states ``[x; x_k]``."""
-    Ak, Bk, Ck, Dk = _mats(controller)
+    Ak, Bk, Ck, Dk = ss_matrices(controller)
     A, B2, C2, D22 = plant.A, plant.B2, plant.C2, plant.D22
     n, nk = plant.n, Ak.shape[0]
     AL = np.block([[A, B2 @ Ck], [np.zeros((nk, n)), Ak]])
@@ -110,7 +103,7 @@ def output_loop(plant: GeneralizedPlant, controller: control.StateSpace) -> cont
 def sensitivity(L: control.StateSpace) -> control.StateSpace:
     """``S = (I + L)⁻¹`` as a state space on the states of ``L``:
     ``(A − B E C, B E, −E C, E)`` with ``E = (I + D)⁻¹`` (requires ``I + D`` invertible)."""
-    A, B, C, D = _mats(L)
+    A, B, C, D = ss_matrices(L)
     m = D.shape[0]
     IpD = np.eye(m) + D
     if np.linalg.cond(IpD) > 1e12:
@@ -139,7 +132,7 @@ def _alpha(sys_minus_half: control.StateSpace) -> tuple[float, float]:
 
 
 def _sub(S, i):
-    A, B, C, D = _mats(S)
+    A, B, C, D = ss_matrices(S)
     return control.ss(A, B[:, [i]], C[[i]], D[np.ix_([i], [i])])
 
 
@@ -154,7 +147,7 @@ def disk_margins(L: control.StateSpace, names=None) -> list[dict]:
     names = [f"loop[{i}]" for i in range(m)] if names is None else list(names)
     out = []
     for i in range(m):
-        A, B, C, D = _mats(_sub(S, i))
+        A, B, C, D = ss_matrices(_sub(S, i))
         a, wpk = _alpha(control.ss(A, B, C, D - 0.5))
         gm, pm = disk_interval(a)
         out.append({"channel": names[i], "disk_margin": a, "gain_margin": gm,
@@ -167,7 +160,7 @@ def multiloop_disk_margin(L: control.StateSpace) -> dict:
     """Simultaneous multiloop disk margin, unstructured bound ``1/‖S − I/2‖∞`` (≤ the μ-based
     value; equal for a single loop). Returns ``{disk_margin, gain_margin, phase_margin_deg,
     bound: "unstructured"}``."""
-    A, B, C, D = _mats(sensitivity(L))
+    A, B, C, D = ss_matrices(sensitivity(L))
     a, _ = _alpha(control.ss(A, B, C, D - 0.5 * np.eye(D.shape[0])))
     gm, pm = disk_interval(a)
     return {"disk_margin": a, "gain_margin": gm, "phase_margin_deg": pm, "bound": "unstructured"}
@@ -186,7 +179,7 @@ def classical_margins(L: control.StateSpace, names=None) -> list[dict]:
     names = [f"loop[{i}]" for i in range(S.ninputs)] if names is None else list(names)
     out = []
     for i in range(S.ninputs):
-        A, B, C, D = _mats(_sub(S, i))
+        A, B, C, D = ss_matrices(_sub(S, i))
         d = float(D[0, 0])
         row = {"channel": names[i], "gain_margin": None, "gain_margin_db": None,
                "phase_margin_deg": None, "w_gain_cross_rad_s": None, "w_phase_cross_rad_s": None,
@@ -233,7 +226,7 @@ def _pbh_hidden(A, B, C, tol=1e-8):
 def loop_poles(plant: GeneralizedPlant, controller) -> dict:
     """Feedback-loop poles (module docstring): poles of ``S_in`` with its PBH-hidden modes
     removed. Returns ``{poles: ndarray, hidden: ndarray, fastest_pole_hz}``."""
-    A, B, C, _ = _mats(sensitivity(input_loop(plant, controller)))
+    A, B, C, _ = ss_matrices(sensitivity(input_loop(plant, controller)))
     lam, hidden = _pbh_hidden(A, B, C)
     seen = lam[~hidden]
     fastest = float(np.max(np.abs(seen)) / (2 * math.pi)) if seen.size else 0.0
@@ -248,7 +241,7 @@ def controller_summary(controller) -> dict:
     if not isinstance(controller, control.StateSpace) or controller.nstates == 0:
         D = np.asarray(controller.D if isinstance(controller, control.StateSpace) else controller, float)
         return {"order": 0, "poles": [], "stable": True, "peak_gain": float(np.linalg.norm(np.atleast_2d(D), 2))}
-    A = _mats(controller)[0]
+    A = ss_matrices(controller)[0]
     ev = np.linalg.eigvals(A)
     g, _ = hinf_norm(controller)
     stable = bool(np.isfinite(g))
@@ -258,7 +251,7 @@ def controller_summary(controller) -> dict:
 
 def _side(L, names) -> dict:
     S = sensitivity(L)
-    A, B, C, D = _mats(S)
+    A, B, C, D = ss_matrices(S)
     T = control.ss(A, B, -C, np.eye(D.shape[0]) - D)  # T = I − S
     return {"loop_at_a_time": [{k: r[k] for k in ("channel", "disk_margin", "gain_margin",
                                                   "gain_margin_db", "phase_margin_deg")}
