@@ -48,6 +48,21 @@ def lqr_matrix(A, B, Q, R, N, P):
     return cp.bmat([[A.T @ P + P @ A + Q, P @ B + N], [B.T @ P + N.T, R]])
 
 
+def _scaled_plant(A, B, T, Tinv):
+    """``(Ã, B̃, s_u)``: ``Ã = T⁻¹AT``, ``B̃ = T⁻¹B diag(s_u)`` with unit-norm input columns — the
+    coordinates the LQR SDP is stated in (:class:`LQRProblem`, :func:`lqr_certificate`)."""
+    su = 1.0 / np.maximum(np.linalg.norm(Tinv @ B, axis=0), 1e-300)
+    return Tinv @ A @ T, (Tinv @ B) * su, su
+
+
+def _scaled_cost(T, su, Q, R, N):
+    """``(Q̃, R̃, Ñ, c)``: the cost in the coordinates of :func:`_scaled_plant`, and ``c`` its
+    largest block norm (the SDP is solved with the cost divided by ``c``)."""
+    Su = np.diag(su)
+    Qs, Rs, Ns = T.T @ Q @ T, Su @ R @ Su, T.T @ N @ Su
+    return Qs, Rs, Ns, max(np.linalg.norm(Qs, 2), np.linalg.norm(Rs, 2), np.linalg.norm(Ns, 2), 1e-300)
+
+
 class LQRProgram:
     """``max trace(P)`` s.t. ``L(P) ⪰ 0`` for ``n`` states and ``m`` inputs, with every plant
     matrix (``A``, ``B``, ``Q``, ``R``, ``N``) a cvxpy Parameter: DPP (parameter × variable
@@ -81,9 +96,7 @@ class LQRProblem:
             self.T, self.Tinv, self.scaling = T, np.linalg.inv(T), "riccati-refined"
         else:
             self.T, self.Tinv, self.scaling = state_balancing(A, B, np.eye(n), scaling)
-        self.su = 1.0 / np.maximum(np.linalg.norm(self.Tinv @ B, axis=0), 1e-300)
-        self.As = self.Tinv @ A @ self.T
-        self.Bs = (self.Tinv @ B) * self.su
+        self.As, self.Bs, self.su = _scaled_plant(A, B, self.T, self.Tinv)
         self.program = program(("lqr_sdp", n, m), lambda: LQRProgram(n, m))
         self.problem, self.P = self.program.problem, self.program.P
         self.n, self.m = n, m
@@ -98,9 +111,7 @@ class LQRProblem:
         Q = np.asarray(Q, float).reshape(n, n)
         R = np.asarray(R, float).reshape(m, m)
         N = np.zeros((n, m)) if N is None else np.asarray(N, float).reshape(n, m)
-        Su = np.diag(self.su)
-        Qs, Rs, Ns = self.T.T @ Q @ self.T, Su @ R @ Su, self.T.T @ N @ Su
-        c = max(np.linalg.norm(Qs, 2), np.linalg.norm(Rs, 2), np.linalg.norm(Ns, 2), 1e-300)
+        Qs, Rs, Ns, c = _scaled_cost(self.T, self.su, Q, R, N)
         g = self.program
         g.A.value, g.B.value = self.As, self.Bs
         g.Q.value, g.R.value, g.N.value = sym(Qs / c), sym(Rs / c), Ns / c
@@ -170,13 +181,10 @@ def _assemble_uncontrollable(At, Bt, nc, Qt, R, Nt, P11, K1):
 def lqr_certificate(A, B, Q, R, N, P):
     """``−L(P)`` (⪯ 0 at a feasible ``P``) in diagonally balanced coordinates with unit-norm input
     columns and the cost divided by its largest block norm, as :class:`LQRProblem` states it."""
-    n = A.shape[0]
-    T, Tinv, _ = state_balancing(A, B, np.eye(n), "diagonal")
-    su = 1.0 / np.maximum(np.linalg.norm(Tinv @ B, axis=0), 1e-300)
-    Su = np.diag(su)
-    Qs, Rs, Ns = T.T @ Q @ T, Su @ R @ Su, T.T @ N @ Su
-    c = max(np.linalg.norm(Qs, 2), np.linalg.norm(Rs, 2), np.linalg.norm(Ns, 2), 1e-300)
-    return -lqr_matrix(Tinv @ A @ T, (Tinv @ B) * su, Qs / c, Rs / c, Ns / c, T.T @ P @ T / c)
+    T, Tinv, _ = state_balancing(A, B, np.eye(A.shape[0]), "diagonal")
+    As, Bs, su = _scaled_plant(A, B, T, Tinv)
+    Qs, Rs, Ns, c = _scaled_cost(T, su, Q, R, N)
+    return -lqr_matrix(As, Bs, Qs / c, Rs / c, Ns / c, T.T @ P @ T / c)
 
 
 def _lqr_reduced(A, B, Q, R, N, W, **kw):

@@ -31,6 +31,7 @@ the same program (and its refined second pass).
 
 from __future__ import annotations
 
+import time
 from typing import Callable
 
 import control
@@ -286,7 +287,6 @@ def fixed_level_state_feedback(P, *, solver: str = "clarabel", backoff: float = 
     """
     if backoff_objective not in ("min_gain", "margin"):
         raise ValueError(f"unknown backoff_objective {backoff_objective!r}")
-    import time
     n, m = P.n, P.nu
     check_dimensions(n * (n + 1) // 2 + m * n + 1, [n + P.nw + P.nz, n],
                      "state-feedback LMI program (route: riccati needs no SDP)")
@@ -409,7 +409,6 @@ def riccati_state_feedback(P, *, backoff: float = 1e-3, scaling: str = "auto") -
     >>> d.status, round(float(d.gamma_opt), 6), d.solver.name, round(float(d.K[0, 0]), 1)
     ('optimal', 0.707107, 'scipy.solve_continuous_are', 1.0)
     """
-    import time
     t0 = time.perf_counter()
     Pn, S, lo, hi, gb = _bracket(P, scaling, backoff)
     cert = riccati_certificate(Pn, gb) if backoff > 0 else None
