@@ -10,6 +10,12 @@ LMI (min γ, X ≻ 0; N = 6256): estimate 0.58 GiB, peak resident memory of the 
 ``16 (Σ s_i² + m²)`` (0.2 GiB) missed the fill-in. A program above the machine's memory cannot
 be solved and is refused before cvxpy compiles it (a 500-state state-feedback H∞ program:
 ~1.3·10⁵ variables, an estimate of 2 TiB).
+
+The time estimate is per interior-point iteration, ``t_it ≈ 0.68 s · (N / 6052)^2.06``, fitted
+to two state-feedback H∞ feasibility LMIs (one BRL cone and ``X ≻ 0``) solved by Clarabel 0.11.1
+(faer, 2 threads) on the project's 2-core machine at load 0.1: n = 30 (N = 1687) 0.0486 s and
+n = 60 (N = 6052) 0.678 s per iteration; a design takes 15–40 iterations per solve
+(docs/performance.md). It is an order of magnitude for the progress line, not a promise.
 """
 
 from __future__ import annotations
@@ -32,11 +38,28 @@ class ProgramSize:
     psd: tuple
     bytes: float
 
+    @property
+    def order(self) -> int:
+        """``N``, the order of the KKT matrix (module docstring)."""
+        return int(round((self.bytes / 16.0) ** 0.5))
+
+    def seconds_per_iteration(self) -> float:
+        """Estimated Clarabel time of one iteration on this project's machine (docstring)."""
+        return 0.678 * (self.order / 6052.0) ** 2.06
+
+    def seconds(self, iterations: int = 25) -> float:
+        """Estimated solve time [s] for ``iterations`` interior-point iterations."""
+        return iterations * self.seconds_per_iteration()
+
     def describe(self) -> str:
         cones = ", ".join(str(k) for k in sorted(self.psd, reverse=True)[:4])
         more = f" (+{len(self.psd) - 4} more)" if len(self.psd) > 4 else ""
-        return (f"{self.variables} variables, PSD cones of order {cones}{more}, "
+        text = (f"{self.variables} variables, PSD cones of order {cones}{more}, "
                 f"estimated memory {self.bytes / 2**30:.3g} GiB")
+        if self.seconds() > 5.0:
+            it = self.seconds_per_iteration()
+            text += f", estimated {15 * it:.0f}–{40 * it:.0f} s ({it:.2g} s per iteration)"
+        return text
 
 
 def _scalars(v: cp.Variable) -> int:

@@ -35,9 +35,13 @@ _STATUS = {cp.OPTIMAL: OPTIMAL, cp.OPTIMAL_INACCURATE: INACCURATE,
            cp.UNBOUNDED: UNBOUNDED, cp.UNBOUNDED_INACCURATE: UNBOUNDED}
 
 
-#: A solve longer than this [s] reports its status, iterations and times on stderr.
+#: A solve longer than this [s] reports its status, iterations and times on stderr; while it
+#: runs, a line every :data:`PROGRESS_EVERY_S` seconds after the first ``PROGRESS_AFTER_S``.
 PROGRESS_AFTER_S = 5.0
-#: A program whose memory estimate (:mod:`lmi_susp.lmi.size`) exceeds this announces its size first.
+PROGRESS_EVERY_S = 5.0
+#: A program whose memory estimate (:mod:`lmi_susp.lmi.size`) exceeds this, or whose time
+#: estimate (:meth:`lmi_susp.lmi.size.ProgramSize.seconds`) exceeds ``PROGRESS_AFTER_S``,
+#: announces its size and the estimate first.
 PROGRESS_BYTES = 2.0 ** 28
 
 
@@ -46,10 +50,46 @@ PROGRESS_BYTES = 2.0 ** 28
 PROGRESS: bool | None = None
 
 
+def _show() -> bool:
+    return PROGRESS if PROGRESS is not None else sys.stderr.isatty()
+
+
 def _progress(msg: str) -> None:
-    show = PROGRESS if PROGRESS is not None else sys.stderr.isatty()
-    if show:
+    if _show():
         print(f"lmi-susp: {msg}", file=sys.stderr, flush=True)
+
+
+def _clarabel_with_progress(prob: cp.Problem, opts: dict) -> None:
+    """``prob.solve(solver=cp.CLARABEL, **opts)`` through cvxpy's public chain
+    (``get_problem_data`` → Clarabel → ``unpack_results``) with Clarabel's per-iteration
+    termination callback printing the iteration, the relative gap and the elapsed time every
+    :data:`PROGRESS_EVERY_S` seconds once the solve has run :data:`PROGRESS_AFTER_S` seconds.
+    The callback never stops the solver. Raises ``cvxpy.error.SolverError`` as ``prob.solve``."""
+    import clarabel
+    import scipy.sparse as sp
+    from cvxpy.reductions.solvers.conic_solvers.clarabel_conif import dims_to_solver_cones
+
+    t0 = time.perf_counter()
+    data, chain, inverse = prob.get_problem_data(cp.CLARABEL, solver_opts=dict(opts))
+    compile_s = time.perf_counter() - t0
+    iface = chain.solver
+    q = data["c"]
+    solver = clarabel.DefaultSolver(sp.csc_matrix((q.size, q.size)), q, data["A"], data["b"],
+                                    dims_to_solver_cones(data["dims"]),
+                                    iface.parse_solver_opts(False, dict(opts)))
+    start, last = time.perf_counter(), [PROGRESS_AFTER_S - PROGRESS_EVERY_S]
+
+    def tick(info) -> bool:
+        el = time.perf_counter() - start
+        if el >= last[0] + PROGRESS_EVERY_S:
+            last[0] = el
+            _progress(f"clarabel: iteration {info.iterations}, relative gap {info.gap_rel:.1e}, "
+                      f"primal residual {info.res_primal:.1e}, {compile_s + el:.0f} s elapsed")
+        return False
+
+    solver.set_termination_callback(tick)
+    prob.unpack_results(solver.solve(), chain, inverse)
+    prob._compilation_time = compile_s
 
 
 def solve(prob: cp.Problem, solver: str = "clarabel", **settings) -> SolverInfo:
@@ -65,13 +105,17 @@ def solve(prob: cp.Problem, solver: str = "clarabel", **settings) -> SolverInfo:
     name, defaults = _SOLVERS[solver]
     opts = {**defaults, **settings}
     size = check_size(prob)
-    if size.bytes > PROGRESS_BYTES:
+    long = solver == "clarabel" and size.seconds() > PROGRESS_AFTER_S
+    if size.bytes > PROGRESS_BYTES or long:
         _progress(f"solving an LMI program of {size.describe()}")
     t0 = time.perf_counter()
     try:
         with warnings.catch_warnings():  # the status is checked below; cvxpy's warning is noise
             warnings.filterwarnings("ignore", message="Solution may be inaccurate")
-            prob.solve(solver=name, **opts)
+            if long and _show():
+                _clarabel_with_progress(prob, opts)
+            else:
+                prob.solve(solver=name, **opts)
     except cp.error.SolverError as err:
         return SolverInfo(name=solver, status=FAILED, setup_s=time.perf_counter() - t0,
                           attempts=[f"{solver}: {err}"])
