@@ -52,9 +52,11 @@ Method:
    (:func:`lmi_susp.lmi.hinf_output.explicit_sgc`), the controller from the SGC reconstruction,
    and the closed loop is certified (Hurwitz, bounded-real matrix at ``γ_b`` with
    ``P = Π₂Π₁⁻¹``) by the same code as the SDP route (``_certify`` of
-   :mod:`lmi_susp.lmi.hinf_output`). For X, Y strictly feasible at γ_b this is the
-   Gahinet–Apkarian construction of a controller of level γ_b (the central controller of
-   Zhou–Doyle–Glover §17 is one of that family).
+   :mod:`lmi_susp.lmi.hinf_output`); the route further requires the SGC matrix, the closed-loop
+   bounded-real matrix and ``−P`` to have their largest eigenvalue below ``−10·N·u·‖M‖₂``
+   (strict beyond the eigenvalue solver's rounding), else the next ε is tried. For X, Y
+   strictly feasible at γ_b this is the Gahinet–Apkarian construction of a controller of level
+   γ_b (the central controller of Zhou–Doyle–Glover §17 is one of that family).
 
 No SDP is solved: ``solver.name = "slycot.sb10ad + scipy CARE"``, ``info["route"] = "riccati"``.
 ``Design.lmis`` holds every matrix above evaluated in numpy, so that
@@ -84,6 +86,7 @@ EPS = (1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 1e-5, 1e-6, 1e-8)
 #: Relative width of the sb10ad γ bisection (γ* is its upper end).
 BRACKET_RTOL = 1e-6
 SOLVER_NAME = "slycot.sb10ad + scipy CARE"
+_U = np.finfo(float).eps
 
 
 def riccati_assumptions(plant: GeneralizedPlant) -> str | None:
@@ -140,7 +143,7 @@ def projected_lmis(plant: GeneralizedPlant, X, Y, gamma: float):
     of the evaluation and of its eigenvalues. ``D22`` must be 0."""
     n, nw, nz = plant.n, plant.nw, plant.nz
     A, B1, C1, D11 = plant.A, plant.B1, plant.C1, plant.D11
-    u = np.finfo(float).eps
+    u = _U
     NY = sla.null_space(np.hstack([plant.B2.T, plant.D12.T]))
     NX = sla.null_space(np.hstack([plant.C2, plant.D21]))
     AY, XA, C1Y, XB1 = A @ Y, X @ A, C1 @ Y, X @ B1
@@ -265,6 +268,11 @@ def riccati_output_feedback(P, *, nu: int | None = None, ny: int | None = None,
         K0s, lmis, info2, msg = _certify(sp, X, Y, Om, gb, lmis)
         if K0s is None:
             attempts.append(f"CARE ε={e:g}: {msg}")
+            continue
+        loose = [k for k in ("hinf_sgc", "closed_loop_brl", "closed_loop_P") if not _strict(
+            {k: lmis[k]}, {k: lmis[k].shape[0] * _U * np.linalg.norm(lmis[k], 2)})[0]]
+        if loose:
+            attempts.append(f"CARE ε={e:g}: not strict at rounding level: {', '.join(loose)}")
             continue
         attempts.append(f"CARE ε={e:g}: certified")
         found = (e, K0s, lmis, info2, margins)
