@@ -170,3 +170,14 @@ def test_bench_plant_40_48_states(n):
     P = random_plant(n, output_feedback=True)
     g_ref, _ = hinfsyn_bisect(P, rtol=1e-7)
     _check_design(P, riccati_output_feedback(P), g_ref)
+
+
+def test_cli_violating_plant_exit_2_names_route(tmp_path, capsys):
+    """D21 = 0 (noise-free measurement) with route riccati: one line naming synthesis.route."""
+    path = tmp_path / "p.yaml"
+    path.write_text("name: bad\nmodel: {type: state_space, A: [[-1]], B: [[1, 1]], C: [[1], [0], [1]],"
+                    " D: [[0, 0], [0, 1], [0, 0]], partition: {w: 1, u: 1, z: 2, y: 1}}\n"
+                    "synthesis: {method: hinf_of, route: riccati}\n")
+    assert main(["solve", str(path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "synthesis.route" in err and "D21" in err
