@@ -296,3 +296,31 @@ def test_robust_analysis_of_a_given_gain():
     assert a.ok and a.gamma >= check_plants(G, K, hinf=channel(nom))["worst_hinf"] * (1 - 1e-6)
     d = robust_hinf_state_feedback(V, nominal=nom, backoff=0.05)
     assert robust_hinf_analysis(V, d.K, nominal=nom).gamma <= d.gamma * (1 + 1e-6)
+
+
+def bench_plant(n):
+    """The seeded plant of benchmarks/bench_scale.py (stable A, 3 w, 3 u, z = [C1 x; u])."""
+    rng = np.random.default_rng(n)
+    A = rng.standard_normal((n, n))
+    A -= (np.max(np.linalg.eigvals(A).real) + 0.5) * np.eye(n)
+    C1 = np.vstack([rng.standard_normal((3, n)), np.zeros((3, n))])
+    D12 = np.vstack([np.zeros((3, 3)), np.eye(3)])
+    B1 = rng.standard_normal((n, 3))
+    return GeneralizedPlant.from_matrices(A, B1, rng.standard_normal((n, 3)), C1, None, None, D12)
+
+
+def test_solver_record_counts_both_passes(monkeypatch):
+    """``Design.solver`` lists and times every solve made, the refined pass included whichever
+    pass is kept: compared with a counter wrapped around :func:`lmi_susp.lmi.solve.solve` (on
+    this 8-state plant the first X has cond > 10³, so a second pass runs; the record used to
+    keep only the kept pass's iterations, 56 of 83)."""
+    import lmi_susp.lmi.solve as solve_mod
+
+    calls, orig = [], solve_mod.solve
+    monkeypatch.setattr(solve_mod, "solve", lambda *a, **k: calls.append(orig(*a, **k)) or calls[-1])
+    P = bench_plant(8)
+    d = mixed_h2_hinf_state_feedback(P, gamma=1.2 * hinf_sf_gamma(P))
+    assert d.ok and any(a.startswith("refined") for a in d.solver.attempts)
+    assert len(d.solver.attempts) == len(calls)
+    assert d.solver.iterations == sum(c.iterations or 0 for c in calls)
+    assert d.solver.solve_s == pytest.approx(sum(c.solve_s for c in calls), rel=1e-12)

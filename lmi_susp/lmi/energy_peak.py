@@ -158,6 +158,7 @@ def _passes(plants, rows, names, S: Scaling, gscale, solver, backoff, method) ->
     mu_b = (g_opt * (1 + backoff)) ** 2
     mats_b = _lmis(plants, rows, X, Y, mu_b, names)
     strict = [sym(M) << -STRICT * np.eye(M.shape[0]) for M in mats_b.values()]
+    infos = [info]
     for kind in ("min_gain", "margin"):
         t = cp.Variable()
         if kind == "min_gain":
@@ -167,13 +168,14 @@ def _passes(plants, rows, names, S: Scaling, gscale, solver, backoff, method) ->
             prob_b = cp.Problem(cp.Maximize(t), [sym(M) << -t * np.eye(M.shape[0])
                                                  for M in mats_b.values()] + [t <= 1])
         info_b = solve(prob_b, solver)
+        infos.append(info_b)
         attempts += [f"back-off ({kind}): {a}" for a in info_b.attempts]
         accepted = info_b.status == OPTIMAL or (
             info_b.status == INACCURATE and X.value is not None
             and holds(_lmis(plants, rows, sym(X.value), Y.value, mu_b, names), tol=0.0, strict=True))
         if accepted:
             break
-    total = SolverInfo.merged([info, info_b], info_b.status, attempts)
+    total = SolverInfo.merged(infos, info_b.status, attempts)
     if not accepted:
         return Design(method=method, status=FAILED, solver=total, gamma_opt=g_opt / gscale,
                       message=f"{method}: back-off solve at γ = {g_opt * (1 + backoff) / gscale:.6g} "
@@ -250,9 +252,11 @@ def constrained_hinf_state_feedback(P: GeneralizedPlant, peaks: dict, energy: fl
         plants2 = [p.transformed(T2, T2i) for p in plants]
         rows2 = [[(c @ T2, dd) for c, dd in rs] for rs in rows]
         d2 = _passes(plants2, rows2, names, S2, gscale, solver, backoff, method)
-        d2.solver.attempts = d.solver.attempts + [f"refined: {a}" for a in d2.solver.attempts]
+        attempts = d.solver.attempts + [f"refined: {a}" for a in d2.solver.attempts]
         if d2.ok and (not d.ok or d2.gamma <= d.gamma * (1 + 1e-9)):
-            d = d2
+            d, d2 = d2, d
+        # the record of the design kept lists (and times) both passes, the other's too
+        d.solver = SolverInfo.merged([d2.solver, d.solver], d.solver.status, attempts)
     d.info.pop("X", None)
     d.info["performance"] = [P.z_names[i] for i in perf]
     d.info["constrained"] = names

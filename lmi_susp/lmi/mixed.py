@@ -176,8 +176,11 @@ def state_feedback_program(vertices, *, hinf: Channel | None = None, h2: Channel
         T2, T2i = solution_coordinates(d.info["X"])
         S2 = Scaling(T=S.T @ T2, Tinv=T2i @ S.Tinv, su=S.su, sy=S.sy, gz=S.gz, method=S.method + "+refined")
         d2 = _passes(S2, *args)
-        d2.solver.attempts = d.solver.attempts + [f"refined: {a}" for a in d2.solver.attempts]
-        d = _better(d, d2)
+        attempts = d.solver.attempts + [f"refined: {a}" for a in d2.solver.attempts]
+        kept = _better(d, d2)
+        # the record of the design kept lists (and times) both passes, the other's too
+        kept.solver = SolverInfo.merged([d.solver, d2.solver], kept.solver.status, attempts)
+        d = kept
     d.info.pop("X", None)
     return d
 
