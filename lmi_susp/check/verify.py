@@ -195,6 +195,34 @@ def _check_riccati_gamma(plant: GeneralizedPlant, design: Design, out: dict) -> 
     return []
 
 
+def _check_riccati_h2(plant: GeneralizedPlant, design: Design, out: dict) -> list[str]:
+    """The certified cost of an LQR / H2 state-feedback design that claims the nominal optimum
+    (``design.info["riccati_comparable"]``: the plant's own weights ``Q = C1ᵀC1``,
+    ``R = D12ᵀD12``, ``N = C1ᵀD12``, no region) against the CARE optimum ``tr(B1ᵀ P B1)``
+    (:func:`lmi_susp.check.riccati.lqr_riccati`, the stabilising solution): below it by more than
+    1e-6 relative is a contradiction, above it by more than 1e-5 is not the optimum."""
+    from .riccati import lqr_riccati
+
+    if not design.info.get("riccati_comparable") or design.objective is None:
+        return []
+    C1, D12 = plant.C1, plant.D12
+    R = D12.T @ D12
+    if np.linalg.matrix_rank(R) < plant.nu:
+        return []
+    try:
+        _, Pr = lqr_riccati(plant.A, plant.B2, C1.T @ C1, R, C1.T @ D12)
+    except (ValueError, np.linalg.LinAlgError):
+        return []
+    opt = float(np.trace(plant.B1.T @ Pr @ plant.B1))
+    rel = design.objective / max(opt, 1e-300) - 1
+    out["riccati_cost"], out["cost_vs_riccati"] = opt, rel
+    if rel < -1e-6:
+        return [f"certified cost {design.objective:.8g} is below the Riccati optimum {opt:.8g}"]
+    if rel > 1e-5:
+        return [f"certified cost differs from the Riccati optimum {opt:.8g} by {rel:.1e}"]
+    return []
+
+
 def verify(plant: GeneralizedPlant, design: Design, *, rtol: float = 1e-6,
            lmi_tol: float = 1e-7, h2_objective: bool | None = None) -> dict:
     """Verify ``design`` on ``plant``; returns the report's ``verification`` dict.
@@ -202,7 +230,9 @@ def verify(plant: GeneralizedPlant, design: Design, *, rtol: float = 1e-6,
     ``h2_objective``: whether ``design.objective`` is an H2-norm² certificate to check
     (default: what the method's registry entry says, :mod:`lmi_susp.registry`). For methods whose
     entry has ``riccati_gamma`` the LMI optimum γ* is compared with the Riccati bisection
-    optimum (``riccati_gamma``, ``gamma_opt_vs_riccati``).
+    optimum (``riccati_gamma``, ``gamma_opt_vs_riccati``); an LQR / H2 design marked
+    ``info["riccati_comparable"]`` has its certified cost compared with the CARE optimum
+    (``riccati_cost``, ``cost_vs_riccati``; :func:`_check_riccati_h2`).
 
     Parameters
     ----------
@@ -268,6 +298,7 @@ def verify(plant: GeneralizedPlant, design: Design, *, rtol: float = 1e-6,
     reasons += _check_channels_and_region(cl, design, out, rtol)
     if spec is not None and spec.riccati_gamma and design.gamma_opt is not None:
         reasons += _check_riccati_gamma(plant, design, out)
+    reasons += _check_riccati_h2(plant, design, out)
     if out["lmi_min_eig"] is not None and out["lmi_min_eig"] < -lmi_tol:
         reasons.append(f"an LMI is violated at the returned solution (λ_min = {out['lmi_min_eig']:.2e})")
     out["passed"] = not reasons

@@ -34,10 +34,10 @@ from ..plant import (GeneralizedPlant, scale, solution_coordinates, state_balanc
                      state_feedback_plant)
 from ..check.norms import h2_norm
 from ..check.riccati import lqr_riccati
-from .blocks import EPS, gain, sym
+from .blocks import EPS, gain, holds, sym
 from .reuse import program
 from .size import check_dimensions
-from .solve import solve_path, tightening
+from .solve import accept_strict, solve_path, tightening
 from .status import FAILED, INFEASIBLE, OPTIMAL, SOLVED
 
 
@@ -61,6 +61,32 @@ def _scaled_cost(T, su, Q, R, N):
     Su = np.diag(su)
     Qs, Rs, Ns = T.T @ Q @ T, Su @ R @ Su, T.T @ N @ Su
     return Qs, Rs, Ns, max(np.linalg.norm(Qs, 2), np.linalg.norm(Rs, 2), np.linalg.norm(Ns, 2), 1e-300)
+
+
+def _input_balance(Bs, Rs, Ns):
+    """Input transform ``U = β R̃^{-1/2}``, ``β = ‖(B̃ + Ñ) R̃^{-1/2}‖₂``, balancing the blocks of
+    ``L(P)`` at ``P ≈ I``: with ``B̂ = B̃U``, ``R̂ = UᵀR̃U = β²I``, ``N̂ = ÑU``, the (1,2) block
+    ``PB̂ + N̂ ≈ β²R̃^{-1/2}``-sized and the (1,1) block, which equals
+    ``(PB̃ + Ñ) R̃⁻¹ (PB̃ + Ñ)ᵀ`` at the optimum (order β²), are all of order β². Without it, cheap
+    control (``R = 1e-8·I``, ``D12`` scaled by 1e-4) left an ``R`` block 10⁸ times smaller than
+    the (1,1) block and the SDP stopped inaccurate or 6.5 % below the Riccati cost (48 of 112
+    random plants, benchmarks/random_plants.py --method lqr --d12-scale 1e-4). ``I`` when ``R̃``
+    is not positive definite (the LQR is then refused before)."""
+    ev, V = np.linalg.eigh(sym(Rs))
+    if ev.min() <= 1e-14 * max(ev.max(), 1e-300):
+        return np.eye(Rs.shape[0])
+    Rmh = (V / np.sqrt(ev)) @ V.T
+    beta = max(float(np.linalg.norm((Bs + Ns) @ Rmh, 2)), 1e-300)
+    return beta * Rmh
+
+
+def _balanced_cost(Bs, Qs, Rs, Ns):
+    """``(B̂, Q̂, R̂, N̂, U, c)``: :func:`_input_balance` applied, and ``c`` the largest block norm
+    of the balanced cost (the SDP is solved with the cost divided by ``c``)."""
+    U = _input_balance(Bs, Rs, Ns)
+    Bh, Rh, Nh = Bs @ U, sym(U.T @ Rs @ U), Ns @ U
+    c = max(np.linalg.norm(Qs, 2), np.linalg.norm(Rh, 2), np.linalg.norm(Nh, 2), 1e-300)
+    return Bh, Qs, Rh, Nh, U, c
 
 
 class LQRProgram:
@@ -111,9 +137,10 @@ class LQRProblem:
         Q = np.asarray(Q, float).reshape(n, n)
         R = np.asarray(R, float).reshape(m, m)
         N = np.zeros((n, m)) if N is None else np.asarray(N, float).reshape(n, m)
-        Qs, Rs, Ns, c = _scaled_cost(self.T, self.su, Q, R, N)
+        Qs, Rs, Ns, _ = _scaled_cost(self.T, self.su, Q, R, N)
+        Bh, Qs, Rs, Ns, U, c = _balanced_cost(self.Bs, Qs, Rs, Ns)
         g = self.program
-        g.A.value, g.B.value = self.As, self.Bs
+        g.A.value, g.B.value = self.As, Bh
         g.Q.value, g.R.value, g.N.value = sym(Qs / c), sym(Rs / c), Ns / c
         # warm_start=False: a new Clarabel solver for every solve, never one updated from the
         # previous data (cvxpy's solver cache), so a reused program gives what a new one gives
@@ -124,11 +151,11 @@ class LQRProblem:
             return Design(method="lqr_sdp", status=info.status, solver=info,
                           message=f"LQR SDP: solver status {info.status}")
         Pt = sym(self.P.value)
-        Ks = np.linalg.solve(Rs / c, self.Bs.T @ Pt + (Ns / c).T)
-        K = (self.su[:, None] * Ks) @ self.Tinv
+        Ks = np.linalg.solve(Rs / c, Bh.T @ Pt + (Ns / c).T)
+        K = (self.su[:, None] * (U @ Ks)) @ self.Tinv
         P = c * (self.Tinv.T @ Pt @ self.Tinv)
         Wm = np.eye(n) if W is None else np.asarray(W, float)
-        L = lqr_matrix(self.As, self.Bs, Qs / c, Rs / c, Ns / c, Pt)
+        L = lqr_matrix(self.As, Bh, Qs / c, Rs / c, Ns / c, Pt)
         return Design(method="lqr_sdp", status=info.status, controller=K,
                       objective=float(np.trace(P @ Wm)), solver=info,
                       lmis={"lqr_lmi": -L}, info={"P": P, "scaling": self.scaling, "cost_scale": c})
@@ -180,11 +207,12 @@ def _assemble_uncontrollable(At, Bt, nc, Qt, R, Nt, P11, K1):
 
 def lqr_certificate(A, B, Q, R, N, P):
     """``−L(P)`` (⪯ 0 at a feasible ``P``) in diagonally balanced coordinates with unit-norm input
-    columns and the cost divided by its largest block norm, as :class:`LQRProblem` states it."""
+    columns, the inputs balanced by :func:`_input_balance` and the cost divided by its largest
+    block norm, as :class:`LQRProblem` states it."""
     T, Tinv, _ = state_balancing(A, B, np.eye(A.shape[0]), "diagonal")
     As, Bs, su = _scaled_plant(A, B, T, Tinv)
-    Qs, Rs, Ns, c = _scaled_cost(T, su, Q, R, N)
-    return -lqr_matrix(As, Bs, Qs / c, Rs / c, Ns / c, T.T @ P @ T / c)
+    Bh, Qs, Rs, Ns, _, c = _balanced_cost(Bs, *_scaled_cost(T, su, Q, R, N)[:3])
+    return -lqr_matrix(As, Bh, Qs / c, Rs / c, Ns / c, T.T @ P @ T / c)
 
 
 def _lqr_reduced(A, B, Q, R, N, W, **kw):
@@ -453,10 +481,22 @@ def h2_state_feedback(P, nu: int | None = None, *, ny: int | None = None, solver
             d2.controller = d2.K @ T2i
             d2.solver.attempts = d.solver.attempts + [f"refined: {a}" for a in d2.solver.attempts]
             d = d2
+            Pd = P2
+        else:
+            Pd, T2i = Ps, None
+        if d.status != OPTIMAL:  # stopped on the boundary: certify a bound just above it
+            db = _h2_backoff(Pd, d.objective * (1 + H2_BACKOFF), solver)
+            if db is not None:
+                db.controller = db.K if T2i is None else db.K @ T2i
+                db.solver = SolverInfo.merged([d.solver, db.solver], OPTIMAL,
+                                              d.solver.attempts + db.solver.attempts)
+                db.info["h2_backoff"] = H2_BACKOFF
+                d = db
     d.info.pop("X")
     d.controller = S.unscale_state_gain(d.K)
     d.objective = d.objective * gw ** 2 / S.gz ** 2
-    d.info.update(scaling=S.method, h2_bound=float(np.sqrt(d.objective)))
+    # the nominal optimum: verify() compares the certified cost with the CARE optimum
+    d.info.update(scaling=S.method, h2_bound=float(np.sqrt(d.objective)), riccati_comparable=True)
     return d
 
 
@@ -490,6 +530,50 @@ def _h2_pass(Ps: GeneralizedPlant, solver: str, path=None) -> Design:
     m1, m2 = h2_matrices(Ps, Xv, Yv, Zv)
     return Design(method="h2_sf", status=info.status, controller=-F, objective=float(np.trace(Zv)),
                   solver=info, lmis={"h2_lyapunov": m1, "h2_output": m2},
+                  info={"cond_X": float(np.linalg.cond(Xv)), "X": Xv})
+
+
+#: Relative back-off of the H2 margin solve (:func:`_h2_backoff`): below the 1e-5 within which
+#: ``verify`` accepts a nominal H2 design as the Riccati optimum.
+H2_BACKOFF = 1e-6
+
+
+def _h2_backoff(Ps: GeneralizedPlant, level: float, solver: str) -> Design | None:
+    """The H2 LMIs of :func:`_h2_pass` with ``tr Z ≤ level`` and the largest margin ``t``
+    (``M1, M2 ⪯ −tI``, ``X ⪰ tI``, ``t ≤ 1``): a strictly feasible certificate of the bound
+    ``level`` when the min-trace solve stopped "inaccurate" on the boundary (random plants: the
+    re-evaluated LMIs then fail by ~1e-9). ``None`` unless the solve ends optimal with every
+    re-evaluated LMI strictly negative."""
+    n, m, nz = Ps.n, Ps.nu, Ps.nz
+    X = cp.Variable((n, n), symmetric=True)
+    Y = cp.Variable((m, n))
+    Z = cp.Variable((nz, nz), symmetric=True)
+    t = cp.Variable()
+    M1, M2 = h2_matrices(Ps, X, Y, Z)
+    prob = cp.Problem(cp.Maximize(t), [X >> t * np.eye(n), sym(M1) << -t * np.eye(M1.shape[0]),
+                                       sym(M2) << -t * np.eye(M2.shape[0]), cp.trace(Z) <= level,
+                                       t <= 1])
+    def numeric():
+        if X.value is None or Y.value is None or Z.value is None:
+            return None
+        Xv = sym(X.value)
+        m1, m2 = h2_matrices(Ps, Xv, Y.value, sym(Z.value))
+        return {"h2_lyapunov": m1, "h2_output": m2, "X>0": -Xv}
+
+    def strictly_feasible():
+        mats = numeric()
+        return mats is not None and holds(mats, strict=True)
+
+    # a margin, not an optimum, is wanted: Clarabel's own tolerances (1e-8), no tightening
+    loose = {"tol_gap_abs": 1e-8, "tol_gap_rel": 1e-8, "tol_feas": 1e-8} if solver == "clarabel" else {}
+    _, last, info = solve_path([("margin at the back-off level", prob, loose)], solver,
+                               accept=accept_strict(strictly_feasible, {}))
+    lmis = numeric()
+    if last.status not in SOLVED or lmis is None or not holds(lmis, strict=True):
+        return None
+    Xv, Yv, Zv = sym(X.value), Y.value, sym(Z.value)
+    return Design(method="h2_sf", status=OPTIMAL, controller=-gain(Yv, Xv),
+                  objective=float(np.trace(Zv)), solver=info, lmis=lmis,
                   info={"cond_X": float(np.linalg.cond(Xv)), "X": Xv})
 
 
@@ -541,4 +625,5 @@ def lqr_state_feedback(P, nu: int | None = None, *, ny: int | None = None, solve
                       message="LQR needs R = D12ᵀD12 positive definite (every control penalised)")
     d = lqr_sdp(P.A, P.B2, Q, R, N, solver=solver, W=P.B1 @ P.B1.T, scaling=scaling)
     d.method = "lqr"
+    d.info["riccati_comparable"] = True  # the plant's own weights: verify() compares with CARE
     return d

@@ -200,11 +200,15 @@ def hinf_state_feedback(P, nu: int | None = None, *, ny: int | None = None, solv
         return riccati_state_feedback(P, backoff=backoff, scaling=scaling)
     tried = []
     if plain:
-        d = fixed_level_state_feedback(P, solver=solver, backoff=backoff, scaling=scaling,
-                                       backoff_objective=backoff_objective)
-        if d.ok:
-            return d
-        tried = [f"riccati level: {a}" for a in (d.solver.attempts if d.solver else [d.message])]
+        try:
+            d = fixed_level_state_feedback(P, solver=solver, backoff=backoff, scaling=scaling,
+                                           backoff_objective=backoff_objective)
+        except ValueError as err:  # the game Riccati equation found no level: the LMI decides
+            tried = [f"riccati bracket: {err}"]
+        else:
+            if d.ok:
+                return d
+            tried = [f"riccati level: {a}" for a in (d.solver.attempts if d.solver else [d.message])]
     d = state_feedback_program([P], hinf=channel(P), region=region, solver=solver, backoff=backoff,
                                scaling=scaling, method="sf_hinf", constraints=constraints,
                                backoff_objective=backoff_objective)

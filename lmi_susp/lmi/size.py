@@ -51,12 +51,13 @@ class ProgramSize:
         """Estimated solve time [s] for ``iterations`` interior-point iterations."""
         return iterations * self.seconds_per_iteration()
 
-    def describe(self) -> str:
+    def describe(self, time: bool = False) -> str:
+        """Variables, cone orders and memory estimate; with ``time`` also the time estimate."""
         cones = ", ".join(str(k) for k in sorted(self.psd, reverse=True)[:4])
         more = f" (+{len(self.psd) - 4} more)" if len(self.psd) > 4 else ""
         text = (f"{self.variables} variables, PSD cones of order {cones}{more}, "
                 f"estimated memory {self.bytes / 2**30:.3g} GiB")
-        if self.seconds() > 5.0:
+        if time:
             it = self.seconds_per_iteration()
             text += f", estimated {15 * it:.0f}–{40 * it:.0f} s ({it:.2g} s per iteration)"
         return text

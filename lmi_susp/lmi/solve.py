@@ -107,7 +107,7 @@ def solve(prob: cp.Problem, solver: str = "clarabel", **settings) -> SolverInfo:
     size = check_size(prob)
     long = solver == "clarabel" and size.seconds() > PROGRESS_AFTER_S
     if size.bytes > PROGRESS_BYTES or long:
-        _progress(f"solving an LMI program of {size.describe()}")
+        _progress(f"solving an LMI program of {size.describe(time=long)}")
     t0 = time.perf_counter()
     try:
         with warnings.catch_warnings():  # the status is checked below; cvxpy's warning is noise
