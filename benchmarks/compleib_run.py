@@ -23,7 +23,9 @@ LMI re-evaluation) and classify:
 - ``match``: |γ*_LMI − γ_SLICOT| ≤ 1e-4 γ_SLICOT;  ``beats``: γ*_LMI < γ_SLICOT (1 − 1e-4);
   ``above``: γ*_LMI > γ_SLICOT (1 + 1e-4) (the LMI lost accuracy);
 - ``infimal``: the X, Y bound ρ is active, i.e. the optimum is not attained (rank-deficient D12 /
-  D21 or j-axis zeros) and γ* is the infimal γ approached within the bound;
+  D21 or j-axis zeros) and γ* is the infimal γ approached within the bound; or D21 (D12) is
+  square and invertible and the Riccati solution Y∞ (X∞) singular, so that X, Y grow without
+  bound as γ → γ* (``info["xy_unbounded"]``, :func:`lmi_susp.lmi.hinf_output.unbounded_xy_reason`);
 - ``not run``: nx above ``--max-nx`` (the issue asks for nx ≤ 60); ``failed`` / ``infeasible``
   with the reason; ``timeout after N s``; ``solver error`` (the child process died).
 """
@@ -73,18 +75,21 @@ def run_one(name: str, d: dict, ref: dict, max_nx: int, solver: str = "clarabel"
         row.update(status="not run", note=f"nx = {d['nx']} > {max_nx} (outside the range asked for)")
         return row
     P = compleib_plant(d)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     try:
         des = hinf_output_feedback(P, solver=solver)
     except Exception as err:  # report, never crash the table
         row.update(status="failed", note=f"{type(err).__name__}: {err}", time_s=time.perf_counter() - t0)
         return row
     row["time_s"] = time.perf_counter() - t0
+    row["cpu_s"] = time.process_time() - c0
     row["gamma_opt"] = des.gamma_opt
     row["gamma"] = des.gamma
     row["gamma_opt_certified"] = des.info.get("gamma_opt_certified")
+    row["attempts"] = list(des.solver.attempts) if des.solver else []
     row["info"] = {k: des.info.get(k) for k in ("scaling", "rho", "backoff_used", "bound_active", "cond_I_minus_XY", "cond_P",
-                                                "phase1_status", "phase2_status", "gamma_at_stop")}
+                                                "phase1_status", "phase2_status", "gamma_at_stop",
+                                                "xy_unbounded")}
     if not des.ok:
         row.update(status=des.status, note=des.message)
         return row
@@ -97,6 +102,8 @@ def run_one(name: str, d: dict, ref: dict, max_nx: int, solver: str = "clarabel"
     g_ref = row["slicot_gamma"]
     if des.info.get("bound_active"):
         status, note = "infimal", "X/Y bound active: optimum not attained, γ* is the infimum within ρ"
+    elif des.info.get("xy_unbounded"):
+        status, note = "infimal", des.info["xy_unbounded"]
     else:
         status, note = "optimal", ""
     if not des.info.get("gamma_opt_certified", True):
@@ -160,15 +167,20 @@ NOTES = """
 ## Reading the table
 
 - **match / above**: γ* against sb10ad's best verified γ (only 9 plants meet its assumptions).
-  Where the LMI is above by more than 1e-4 (AC4, D11 ≠ 0; HE6, JE3) the min-γ solves of the
-  scaling ladder end "optimal" or "inaccurate" above the reference — a solver-accuracy limit, not a
-  wrong certificate: the returned controller verifies at its γ. The LMI is never below SLICOT.
+  The three plants above by more than 1e-4 — AC4, HE6, JE3 — are exactly those with ``D21``
+  square and invertible (n_y = n_w: every disturbance is measured); they are reported
+  **infimal** with the reason (next section). The LMI is never below SLICOT.
 - **Riccati-started path** (`hinf_output_feedback`, step 2a): where D12 / D21 have full rank and
   the two Riccati solutions are positive definite, the scaling comes from the plant and two
   projected SDPs suffice; otherwise (most COMPleib plants: singular D12 or D21) the ladder runs.
+  A rung whose first (projected) solve ends optimal reuses its X, Y for the X/Y-balanced
+  coordinates of the γ-normalised plant (X, Y are invariant under the z, w normalisation), and
+  plants whose SGC program is estimated above 10 s (AC13, JE1, DLR2, CM2) make the final min-γ
+  solve and the reconstruction in the projected form first, SGC only as the fallback.
 - **infimal**: D12 or D21 rank-deficient (or j-axis zeros): the optimum is not attained, X, Y grow
   without bound; with X, Y ⪯ ρI the LMI returns the infimal γ within the bound, flagged, and the
   controller still verifies. No Riccati reference exists for these (sb10ad's assumptions fail).
+  Also infimal: D21 square and invertible with a singular Riccati Y∞ (AC4, HE6, JE3; below).
 - **optimal (γ* inaccurate)**: the min-γ solve only stopped "inaccurate"; γ* is its last iterate
   (not an optimum), but the controller's γ is certified and verified.
 - **infeasible**: REA4 has an unstable mode that u cannot reach (PBH test): no stabilising
@@ -181,6 +193,45 @@ NOTES = """
 - **not run**: nx > 60 (BDT2, CM3, HF1, NN18), outside the range issue 13 asks for.
 - Verified norms far below γ* (ROC5, NN10; UWV) are singular plants whose infimum is ≈ 0 or
   poorly resolved: γ* and γ are then only certified upper bounds.
+
+## Why AC4, HE6 and JE3 stay above SLICOT (issue 13, item 5)
+
+SLICOT's level is achievable on all three: sb10ad bisected to its best verified γ
+(`check.slicot.hinfsyn_bisect`) gives 0.557291031, 2.38754463, 2.88334274, and the closed loops
+of its controllers are Hurwitz with Hamiltonian-bisection norms equal to these levels (to 9
+digits). The LMI optimum is the same number in theory; what differs is the *shape* of the
+optimum. All three have D21 square and invertible (n_y = n_w; AC4 2×2, HE6 and JE3 6×6), the
+only plants with a SLICOT reference that do (the five that match have n_y < n_w). Then the
+filter Riccati equation loses its constant term, and Y∞ (at 1.001 × the sb10ad bracket, γ-
+normalised plant) has the rank of the unstable part of A − B1D21⁻¹C2:
+
+| plant | n | rank Y∞ | unstable modes of A − B1D21⁻¹C2 | max eig(XY) of sb10ad's certificate at γ_ref(1+1e-2) / (1+1e-3) | growth for 10× closer |
+|---|---|---|---|---|---|
+| AC4 | 4 | 1 | 1 | 1.50e7 / 1.43e9 | 95× |
+| HE6 | 20 | 2 | 2 | 4.98e8 / 2.75e10 | 55× |
+| JE3 | 24 | 0 | 0 | 1.72e4 / 1.66e6 | 97× |
+
+(X = P₁₁, Y = (P⁻¹)₁₁ of the stabilising solution P of the closed loop's bounded-real Riccati
+equation; eig(XY) does not depend on the state coordinates.) The X-LMI bounds X ⪯ γY∞⁻¹ only
+on the range of Y∞, and the optimum is approached with eigenvalues of XY growing like
+(γ − γ*)⁻²: within 1e-4 needs max eig(XY) ≈ 1.4e11 (AC4, extrapolated), a range the interior-point
+solver does not resolve in double precision. Measured on AC4 (4 states, each solve < 0.2 s):
+
+- Riccati-started path: impossible as built (X = γY∞⁻¹ does not exist); with Y∞ + δ‖Y∞‖I,
+  δ = 1e-8 … 1e-2, the projected min-γ solve ends +0.28 … +4.6e2 above (ρ = 1e3 / 1e6).
+- min γ (projected, Gramian-balanced, γ-normalised by the bracket) with ρ = 1e2, 1e3, 1e4, 1e7:
+  +3.0e-1 (optimal, X at the bound), +2.9e-2, +8.3e-3 (inaccurate), +3.5e-3 (inaccurate, max
+  eig X 3.0e4 < ρ: the solver stalls, not the bound); ρ = 1e5, 1e6: solver error.
+- re-solving in the X/Y-balanced coordinates of the last point, 4–6 passes (projected or SGC):
+  +5.9e-3 … +1.7e-2, no convergence.
+- fixed level (max-margin LMIs) at γ_ref(1 + δ): certified at δ = 1e-2; at δ = 1e-3 and 1e-4 no
+  strictly feasible point (ρ = 1e6: margin −6.1e-4, 'optimal'; ρ = 1e9: 'inaccurate').
+- D11 is not the cause: AC4 with D11 = 0 is still 9.6e-3 above its own sb10ad level (0.372138).
+
+So the rows are labelled infimal with the rank of Y∞ (`info["xy_unbounded"]`,
+`lmi.hinf_output.unbounded_xy_reason`); their controllers verify at the certified γ.
+`tests/test_compleib.py` checks the reason without the LMI (ranks against the eigenvalue count,
+growth ≥ 50× on sb10ad's own certificates) and the AC4 row (fast; HE6, JE3 slow-marked).
 """
 
 
@@ -201,13 +252,15 @@ def write_markdown(rows: list[dict], out: Path, total_s: float, run_info: str = 
         "Generated by `python benchmarks/compleib_run.py` (`hinf_output_feedback` defaults: Clarabel,",
         "Riccati-started projected LMIs where sb10ad's assumptions hold, else the scaling ladder;",
         "back-off 1 %; each plant in a forked process with a wall-clock timeout; closed loop verified",
-        "by Hamiltonian bisection). Time = wall-clock seconds of the design. γ* = LMI optimum,",
+        "by Hamiltonian bisection). Time = wall-clock seconds of the design (CPU seconds beside it where",
+        "measured). γ* = LMI optimum,",
         "γ = certified back-off level, ‖T‖∞ = verified closed-loop norm of the returned controller,",
         "SLICOT γ = sb10ad bisected to its best verified γ (only where the Glover–Doyle assumptions hold).",
         *([f"Run: {run_info}"] if run_info else []),
         "",
         f"- plants: {len(rows)}; solved and verified: {len(solved)} "
-        f"({sum(r['status'].startswith('infimal') for r in solved)} of them infimal: bound on X, Y active; "
+        f"({sum(r['status'].startswith('infimal') for r in solved)} of them infimal: bound on X, Y active "
+        f"or X, Y unbounded at the optimum; "
         f"{sum('inaccurate' in r['status'] for r in solved)} with an uncertified γ* from an 'inaccurate' stop);",
         f"- with a SLICOT reference: {len(with_ref)}; match within 1e-4: {n_match}; LMI lower: {n_beat}; "
         f"LMI higher: {n_above};",
@@ -219,8 +272,8 @@ def write_markdown(rows: list[dict], out: Path, total_s: float, run_info: str = 
         f"- time per solved plant: median {np.median(times):.2f} s, max {max(times):.1f} s; sum over plants {total_s:.0f} s"
         if times else "- no plant solved",
         "",
-        "| plant | nx | nw | nu | nz | ny | γ* (LMI) | γ (cert.) | ‖T‖∞ verified | SLICOT γ | rel. vs SLICOT | time [s] | status | note |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| plant | nx | nw | nu | nz | ny | γ* (LMI) | γ (cert.) | ‖T‖∞ verified | SLICOT γ | rel. vs SLICOT | time [s] | CPU [s] | status | note |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         rel = r.get("rel_vs_slicot")
@@ -228,7 +281,8 @@ def write_markdown(rows: list[dict], out: Path, total_s: float, run_info: str = 
         lines.append(
             f"| {r['plant']} | {r['nx']} | {r['nw']} | {r['nu']} | {r['nz']} | {r['ny']} | "
             f"{_f(r.get('gamma_opt'))} | {_f(r.get('gamma'))} | {_f(r.get('verified_norm'))} | "
-            f"{_f(r.get('slicot_gamma'))} | {relc} | {_f(r.get('time_s'), '{:.2f}')} | {r['status']} | "
+            f"{_f(r.get('slicot_gamma'))} | {relc} | {_f(r.get('time_s'), '{:.2f}')} | "
+            f"{_f(r.get('cpu_s'), '{:.2f}')} | {r['status']} | "
             f"{(r.get('note') or '').replace('|', '/')} |")
     out.write_text("\n".join(lines) + "\n" + NOTES)
 
@@ -261,7 +315,8 @@ def main(argv=None) -> int:
         rows[i] = r
         print(f"{r['plant']:10s} nx={r['nx']:4d} {r['status']:9s} γ*={_f(r.get('gamma_opt'))} "
               f"‖T‖={_f(r.get('verified_norm'))} ref={_f(r.get('slicot_gamma'))} "
-              f"t={_f(r.get('time_s'), '{:.1f}')} {r.get('note', '')}", flush=True)
+              f"t={_f(r.get('time_s'), '{:.1f}')} cpu={_f(r.get('cpu_s'), '{:.1f}')} {r.get('note', '')}",
+              flush=True)
 
     execute(run_isolated, [(n, args.max_nx, args.timeout, args.solver) for n in names], done,
             workers=args.workers, scheduler=args.scheduler)

@@ -46,7 +46,15 @@ Method (what :func:`hinf_output_feedback` does):
    re-solved in the coordinates that balance the solution's X and Y (:func:`_balance_xy`); the
    effect of each step on the quarter car is measured in ``docs/quarter_hinf.md`` and
    ``tests/test_quarter_hinf.py``. The two locating solves use the projected LMIs in X, Y only
-   (:func:`build_projected`, ``formulation="hybrid"``), the last one the SGC form below.
+   (:func:`build_projected`, ``formulation="hybrid"``), the last one the SGC form below. X and Y
+   are invariant under the z, w normalisation (γ ← c²γ is the congruence ``diag(I, cI, cI)``),
+   so when the first solve ends optimal its X, Y give the balancing coordinates directly and the
+   second locating solve is skipped. When the SGC program's estimated solve time exceeds
+   :data:`PROJECTED_FIRST_S` (COMPleib AC13, JE1, DLR2, CM2), the final min-γ solve and the
+   reconstruction (step 4) try the projected form first and the SGC form only as a fallback.
+   Where sb10ad's assumptions hold but ``D21`` (``D12``) is square and invertible, the Riccati
+   solution Y∞ (X∞) is singular and the optimum is approached only with unbounded X, Y
+   (:func:`unbounded_xy_reason`, ``info["xy_unbounded"]``, stated in the message).
 3. Phase 1: minimise γ subject to ``L∞ ⪯ −εI``, ``L_XY ⪯ −εI`` and ``X, Y ⪯ ρI``
    (ρ keeps singular problems — D12/D21 rank-deficient, j-axis zeros, whose infimum is not
    attained — bounded; ``info["bound_active"]`` says when it binds, i.e. γ* is the infimal γ
@@ -356,16 +364,9 @@ def riccati_bracket(plant: GeneralizedPlant, rtol: float = 1e-4, max_calls: int 
     return hi
 
 
-def riccati_xy(plant: GeneralizedPlant, gamma: float):
-    """The LMI solution the Riccati equations predict at ``γ`` (above the optimum):
-    ``X ≈ γ Y∞⁻¹``, ``Y ≈ γ X∞⁻¹`` with the stabilising solutions of (Zhou, Doyle & Glover 1996,
-    Sec. 17.2 in the general form with ``R = D₁•ᵀD₁• − diag(γ²I, 0)``)
-
-    ``AᵀX∞ + X∞A − (X∞B + C1ᵀD₁•) R⁻¹ (BᵀX∞ + D₁•ᵀC1) + C1ᵀC1 = 0``, ``B = [B1 B2]``,
-    ``D₁• = [D11 D12]``, and the dual one for ``Y∞`` (``C = [C1; C2]``, ``D•₁ = [D11; D21]``).
-    This is the projected LMI of :func:`build_projected` at equality (divide its Schur complement
-    by γ). Returns ``(X, Y)`` or ``None`` when a solution is missing or not positive definite.
-    """
+def _riccati_solutions(plant: GeneralizedPlant, gamma: float):
+    """Stabilising solutions ``(X∞, Y∞)`` of the two Riccati equations of :func:`riccati_xy` at
+    ``γ`` (symmetrised), or ``None`` when scipy finds none or a non-finite one."""
     import scipy.linalg
 
     A, B1, B2, C1, C2 = plant.A, plant.B1, plant.B2, plant.C1, plant.C2
@@ -384,9 +385,60 @@ def riccati_xy(plant: GeneralizedPlant, gamma: float):
     Xi, Yi = sym(Xi), sym(Yi)
     if not (np.all(np.isfinite(Xi)) and np.all(np.isfinite(Yi))):
         return None
+    return Xi, Yi
+
+
+def riccati_xy(plant: GeneralizedPlant, gamma: float):
+    """The LMI solution the Riccati equations predict at ``γ`` (above the optimum):
+    ``X ≈ γ Y∞⁻¹``, ``Y ≈ γ X∞⁻¹`` with the stabilising solutions of (Zhou, Doyle & Glover 1996,
+    Sec. 17.2 in the general form with ``R = D₁•ᵀD₁• − diag(γ²I, 0)``)
+
+    ``AᵀX∞ + X∞A − (X∞B + C1ᵀD₁•) R⁻¹ (BᵀX∞ + D₁•ᵀC1) + C1ᵀC1 = 0``, ``B = [B1 B2]``,
+    ``D₁• = [D11 D12]``, and the dual one for ``Y∞`` (``C = [C1; C2]``, ``D•₁ = [D11; D21]``).
+    This is the projected LMI of :func:`build_projected` at equality (divide its Schur complement
+    by γ). Returns ``(X, Y)`` or ``None`` when a solution is missing or not positive definite.
+    """
+    sol = _riccati_solutions(plant, gamma)
+    if sol is None:
+        return None
+    Xi, Yi = sol
     if min(np.linalg.eigvalsh(Xi).min(), np.linalg.eigvalsh(Yi).min()) <= 0:
         return None
     return sym(gamma * np.linalg.inv(Yi)), sym(gamma * np.linalg.inv(Xi))
+
+
+def _square_invertible(D) -> bool:
+    """``D`` square with a condition number below 1e8."""
+    return D.shape[0] == D.shape[1] > 0 and np.linalg.cond(D) < 1e8
+
+
+def unbounded_xy_reason(plant: GeneralizedPlant, gamma: float) -> str | None:
+    """Why the LMI optimum is approached only with unbounded ``X, Y`` although sb10ad's
+    assumptions hold, or ``None``.
+
+    With ``D21`` square and invertible (``n_y = n_w``: the disturbance is ``w = D21⁻¹(y − C2x)``,
+    the disturbance-feedforward special problem of Zhou, Doyle & Glover 1996, Ch. 16) the filter
+    Riccati equation of :func:`riccati_xy` loses its constant term (for ``D11 = 0``:
+    ``B1(I − D21ᵀ(D21D21ᵀ)⁻¹D21)B1ᵀ = 0``), so ``Y∞`` vanishes on the stable invariant subspace
+    of ``A − B1D21⁻¹C2``; its rank is the number of unstable modes there (COMPleib AC4: 1 of 4,
+    HE6: 2 of 20, JE3: 0 of 24, with D11 ≠ 0). The projected X-LMI then bounds ``X ⪯ γY∞⁻¹``
+    only on the range of ``Y∞``, and the optimum is approached with eigenvalues of ``XY`` growing
+    without bound (AC4: ∝ (γ − γ*)⁻², measured on sb10ad's controllers; docs/compleib_results.md).
+    Dually for ``D12`` square and ``X∞``. The rank is judged against ``10³·n·eps`` times the
+    larger of ``‖X∞‖₂``, ``‖Y∞‖₂`` (both O(1) on the γ-normalised plant); ``gamma`` should be just
+    above the optimum (the sb10ad bracket).
+    """
+    sol = _riccati_solutions(plant, gamma)
+    if sol is None:
+        return None
+    tol = 1e3 * plant.n * np.finfo(float).eps * max(np.linalg.norm(M, 2) for M in sol)
+    for name, M, D, what in (("Y∞", sol[1], plant.D21, "D21"), ("X∞", sol[0], plant.D12, "D12")):
+        r = int(np.sum(np.linalg.eigvalsh(M) > tol))
+        if _square_invertible(D) and r < plant.n:
+            return (f"{what} square and invertible: the Riccati solution {name} has rank {r} of "
+                    f"{plant.n}, so X, Y grow without bound as γ → γ* (the optimum is approached, "
+                    f"not attained)")
+    return None
 
 
 def _balance_from(sp: GeneralizedPlant, X, Y, max_cond: float = 1e6) -> GeneralizedPlant | None:
@@ -422,12 +474,15 @@ def _balance_xy(sp: GeneralizedPlant, v, max_cond: float = 1e6) -> GeneralizedPl
 
 
 def _phase1(sp: GeneralizedPlant, solver: str, eps: float, rho: float, normalise: bool,
-            formulation: str = "hybrid"):
+            formulation: str = "hybrid", projected_final: bool = False):
     """min γ on ``sp``; with ``normalise`` a second solve on the γ-normalised plant and a third in
-    the X/Y-balanced coordinates of that solution (:func:`_balance_xy`); ``formulation``:
+    the X/Y-balanced coordinates of that solution (:func:`_balance_xy`) — in the hybrid form the
+    second solve is skipped when the first ends optimal (its X, Y are those of the normalised
+    plant); ``formulation``:
     ``"projected"`` (:func:`build_projected`, X and Y only), ``"sgc"`` (:func:`build_lmis`) or
     ``"hybrid"`` (the first two solves, which only locate γ and the balancing coordinates,
-    projected and marked ``(locate)``; the last one SGC).
+    projected and marked ``(locate)``; the last one SGC, or with ``projected_final`` projected
+    first and SGC only when that one does not end optimal).
 
     Returns ``(status, γ̃*, cz, plant_used, SolverInfo, attempts, bound_active)`` with
     γ(plant_used) = cz · γ(sp).
@@ -441,7 +496,19 @@ def _phase1(sp: GeneralizedPlant, solver: str, eps: float, rho: float, normalise
     attempts = []
 
     def min_gamma(plant, final, label):
-        """Solve; a projected locate solve that ends without a point is repeated in SGC form."""
+        """Solve; a projected locate solve that ends without a point is repeated in SGC form, and
+        so is, with ``projected_final``, a projected final solve that does not end optimal."""
+        if final and projected_final and formulation == "hybrid":
+            prob, v = build_projected(plant, eps=eps, rho=rho)
+            si = _solve(prob, solver)
+            if si.status == OPTIMAL:
+                attempts.append(f"{label} (projected): {si.status}")
+                return v, si
+            attempts.append(f"{label} (projected, then sgc): {si.status}")
+            prob, v = program(plant, True)
+            s2 = _solve(prob, solver)
+            attempts.append(f"{label}: {s2.status}")
+            return v, SolverInfo.merged([si, s2], s2.status, [])
         prob, v = program(plant, final)
         si = _solve(prob, solver)
         tag = "" if final else locate
@@ -460,8 +527,15 @@ def _phase1(sp: GeneralizedPlant, solver: str, eps: float, rho: float, normalise
         # which the -γI blocks match the rest of the LMI
         cz = 1.0 / float(g)
         sp = _scale_zw(sp, np.sqrt(cz))
-        v, sb = min_gamma(sp, False, f"min γ, normalised by {cz:.3g}")
-        si = SolverInfo.merged([si, sb], sb.status, [])
+        if locate and si.status == OPTIMAL:
+            # X, Y are invariant under z ← cz, w ← cw (γ ← c²γ; the congruence diag(I, cI, cI)
+            # of both LMI forms), so an optimal first point already gives the balancing
+            # coordinates of the normalised plant: no second locating solve
+            attempts.append(f"min γ, normalised by {cz:.3g} (locate): X, Y of the first solve "
+                            "reused")
+        else:
+            v, sb = min_gamma(sp, False, f"min γ, normalised by {cz:.3g}")
+            si = SolverInfo.merged([si, sb], sb.status, [])
         sp2 = _balance_xy(sp, v)
         if sp2 is None and locate:  # no balancing coordinates: the final solve is made here
             v, sb = min_gamma(sp, True, f"min γ, normalised by {cz:.3g}")
@@ -566,6 +640,11 @@ def _phase2_projected(sp: GeneralizedPlant, gs_b: float, solver: str, eps: float
     return K0s, lmis, info, si, msg
 
 
+#: Estimated solve time [s] of the SGC program (:meth:`lmi_susp.lmi.size.ProgramSize.seconds`, 25
+#: iterations) above which the reconstruction tries the projected form first.
+PROJECTED_FIRST_S = 10.0
+
+
 #: X, Y bound of the Riccati-started path (γ-normalised, X/Y-balanced coordinates, where the
 #: Riccati prediction of X = Y = Σ has Σ ≥ 1): ρ = 1e6 there made Clarabel stop with a numerical
 #: error at the singular optimum on the bench plants; the bound is accepted only where it does not
@@ -593,7 +672,11 @@ def _riccati_start(plant0: GeneralizedPlant, solver: str, eps: float):
     xy = riccati_xy(spn, 1.001)
     sp2 = _balance_from(spn, *xy) if xy is not None else None
     if sp2 is None:
-        return None, ["[riccati] no positive definite Riccati X, Y to balance"], solves, info
+        reason = unbounded_xy_reason(spn, 1.001)
+        if reason:
+            info["xy_unbounded"] = reason
+        return None, ["[riccati] no positive definite Riccati X, Y to balance"
+                      + (f" ({reason})" if reason else "")], solves, info
     info["gamma_bracket"] = S.unscale_gamma(gh)
     prob, v = build_projected(sp2, eps=eps, rho=RHO_RICCATI)
     si = _solve(prob, solver)
@@ -648,7 +731,9 @@ def hinf_output_feedback(P, *, nu: int | None = None, ny: int | None = None,
         balancing coordinates with the projected LMIs in X, Y only (:func:`build_projected`)
         and makes the last solve with the full SGC change of variables (:func:`build_lmis`);
         ``"projected"`` / ``"sgc"`` use one form throughout. The reconstruction (phase 2)
-        always uses the SGC form.
+        uses the SGC form; in ``"hybrid"``, when the SGC program's estimated solve time exceeds
+        :data:`PROJECTED_FIRST_S`, the final min-γ solve and the reconstruction try the
+        projected form first (:func:`_phase2_projected`) and fall back to SGC.
     accept_inaccurate : bool
         When no min-γ solve ends ``optimal`` but one stops ``inaccurate`` with a γ, reconstruct at
         its back-off level anyway; the design then has ``info["gamma_opt_certified"] = False``
@@ -698,8 +783,13 @@ def hinf_output_feedback(P, *, nu: int | None = None, ny: int | None = None,
         if not np.all(np.isfinite(np.asarray(M, float))):
             raise ProblemError(f"plant.{name}", "contains NaN or infinite entries")
     n, nw, nu, nz, ny = plant.n, plant.nw, plant.nu, plant.nz, plant.ny
-    check_dimensions(n * (n + 1) + n * n + n * ny + nu * n + nu * ny + 1, [2 * n + nw + nz, 2 * n],
-                     "output-feedback H∞ LMI program")
+    sgc_size = check_dimensions(n * (n + 1) + n * n + n * ny + nu * n + nu * ny + 1,
+                                [2 * n + nw + nz, 2 * n], "output-feedback H∞ LMI program")
+    # a large SGC program: the final min-γ solve of a ladder rung and the reconstruction try the
+    # projected form first (cones ≈ n + n_z, n + n_w, 2n instead of 2n + n_w + n_z; AC13, n = 28:
+    # 32 s CPU against 91–100 s for one SGC solve), the SGC one only if that one does not end
+    # optimal (min γ) or its point does not certify (reconstruction)
+    projected_first = formulation == "hybrid" and sgc_size.seconds() > PROJECTED_FIRST_S
     D22 = plant.D22
     plant0 = _remove_d22(plant) if np.any(D22) else plant
     info: dict = {"n": plant.n, "d22_nonzero": bool(np.any(D22))}
@@ -716,8 +806,8 @@ def hinf_output_feedback(P, *, nu: int | None = None, ny: int | None = None,
         for c in order:
             b = backoff
             while True:
-                forms = (("projected", _phase2_projected), ("sgc", _phase2)) if c.get("projected") \
-                    else (("sgc", _phase2),)
+                forms = (("projected", _phase2_projected), ("sgc", _phase2)) \
+                    if c.get("projected") or projected_first else (("sgc", _phase2),)
                 for form, fn in forms:
                     K0s, lmis, info2, si2, msg = fn(c["plant"], (1.0 + b) * c["gs"], solver, eps, c["rho"])
                     solves.append(si2)
@@ -754,13 +844,15 @@ def hinf_output_feedback(P, *, nu: int | None = None, ny: int | None = None,
             continue
         tried.add((S.method, r))
         st, gs, cz, spn, si, att, bound = _phase1(sp, solver, eps, r, normalise=sc != "none",
-                                                  formulation=formulation)
+                                                  formulation=formulation,
+                                                  projected_final=projected_first)
         solves.append(si)
         attempts += [f"[{S.method}, ρ={r:g}] {a}" for a in att]
         infeasible = infeasible or st == INFEASIBLE
         if gs is None or st not in SOLVED:
             continue
-        clean = all(a.endswith(": optimal") for a in att if "(locate" not in a)
+        clean = all(a.endswith(": optimal") for a in att
+                    if "(locate" not in a and "then sgc)" not in a)
         cands.append({"gs": gs, "cz": cz, "plant": spn, "S": S, "bound": bound, "rho": r,
                       "certified": st == OPTIMAL, "clean": clean, "gamma": S.unscale_gamma(gs / cz)})
         if st == OPTIMAL and r == rho and clean:
@@ -815,6 +907,9 @@ def hinf_output_feedback(P, *, nu: int | None = None, ny: int | None = None,
         message = (message + "; " if message else "") + (
             f"X/Y bound ρ = {rho:g} active: the optimum is not attained (singular problem), "
             "γ* is the infimal γ within the bound")
+    if info.get("xy_unbounded"):
+        message = (message + "; " if message else "") + (
+            info["xy_unbounded"] + ": γ* is the lowest level the solver reached, above the infimum")
     return Design(METHOD, OPTIMAL, controller=Kp, gamma_opt=gamma_opt,
                   gamma=to_plant_gamma((1.0 + b) * gs_opt), solver=sinfo, lmis=lmis, info=info,
                   message=message)
