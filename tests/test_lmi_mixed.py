@@ -324,3 +324,30 @@ def test_solver_record_counts_both_passes(monkeypatch):
     assert len(d.solver.attempts) == len(calls)
     assert d.solver.iterations == sum(c.iterations or 0 for c in calls)
     assert d.solver.solve_s == pytest.approx(sum(c.solve_s for c in calls), rel=1e-12)
+
+
+@pytest.mark.slow  # 3 dilated solves at 20 states: 8–22 s
+def test_dilated_solves_each_eps_afresh():
+    """After a failed solve of the dilated program (ε = 10⁻⁴/ρ on the seeded 20-state,
+    2-vertex plant of benchmarks/bench_scale.py ends in a Clarabel NumericalError), the next ε
+    is solved as by a program built anew — cvxpy's cached solver had made every later ε fail
+    at its first iteration, so the ε search found nothing."""
+    from lmi_susp.lmi.channels import apply_scaling, h2_factor
+    from lmi_susp.lmi.dilated import _Dilated
+    from lmi_susp.plant import scale
+
+    P = bench_plant(20)
+    G = np.random.default_rng(20 + 1000).standard_normal((20, 20))
+    dA = 0.1 * G / np.linalg.norm(G, 2)
+    verts = [GeneralizedPlant.from_matrices(P.A + s * dA, P.B1, P.B2, P.C1, None, None, P.D12)
+             for s in (1.0, -1.0)]
+    Pn, S = scale(P, "auto")
+    h2 = (channel(Pn), h2_factor(Pn, channel(Pn)))
+    Vs = [apply_scaling(Q, S) for Q in verts]
+    rho = max(1.0, float(np.max(np.abs(np.linalg.eigvals(Pn.A)))))
+    sdp = _Dilated(Vs, h2=h2)
+    sdp.solve(1e-4 / rho, "clarabel")
+    res, info = sdp.solve(1e-2 / rho, "clarabel")
+    res0, info0 = _Dilated(Vs, h2=h2).solve(1e-2 / rho, "clarabel")
+    assert info0.status == "optimal" and info.status == "optimal"
+    assert res[1] == pytest.approx(res0[1], rel=1e-7)

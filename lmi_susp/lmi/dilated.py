@@ -107,7 +107,11 @@ class _Dilated:
     def solve(self, eps, solver):
         """Solve at ε; returns ``(values, objective value, numpy LMIs)`` or None, and the info."""
         self.eps.value = eps
-        info = solve(self.problem, solver)
+        # warm_start=False: a new solver for every ε. cvxpy otherwise updates the Clarabel
+        # solver cached from the previous ε, and after one failed solve every later ε failed at
+        # its first iteration (seeded 20-state, 2-vertex bench plant: all 6 grid points failed;
+        # with a new solver each, 5 of 6 are optimal)
+        info = solve(self.problem, solver, warm_start=False)
         if info.status not in SOLVED or self.V.value is None:
             return None, info
         g = float(self.g.value) if isinstance(self.g, cp.Variable) else self.g
