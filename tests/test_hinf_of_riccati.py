@@ -91,6 +91,23 @@ def test_unstable_plant_against_sb10ad_and_sdp(seed):
     assert sdp.ok and d.gamma_opt == pytest.approx(sdp.gamma_opt, rel=1e-4)
 
 
+def test_quarter_car_comfort_and_handling():
+    """Seed 001: comfort certified (separate ε in the two Riccati equations); handling, where
+    sb10ad admits a level far below its own verified one, fails without a controller."""
+    from lmi_susp.models.quarter_hinf import quarter_hinf_plant
+
+    P = quarter_hinf_plant(variant="comfort")
+    g_ref, _ = hinfsyn_bisect(P, rtol=1e-7)
+    d = riccati_output_feedback(P)
+    _check_design(P, d, g_ref)
+    assert d.info["eps"] != d.info["eps_filter"]
+    P = quarter_hinf_plant(variant="handling")
+    d = riccati_output_feedback(P)
+    g_ref, _ = hinfsyn_bisect(P, rtol=1e-7)
+    assert d.status == "failed" and d.controller is None and d.gamma_opt is None
+    assert g_ref > 1.05 * d.info["gamma_bracket"]
+
+
 def test_d22_loop_shift():
     """γ* is that of the D22 = 0 plant; the controller verifies on the plant *with* D22."""
     P = _unstable_plant(4, d22=True)
@@ -105,7 +122,7 @@ def test_projected_lmis_match_cvxpy_form_and_fail_below_gamma_opt():
     P = random_plant(10, output_feedback=True)
     d = riccati_output_feedback(P, scaling="none")
     g = d.gamma
-    X, Y = regularised_xy(P, g, d.info["eps"])
+    X, Y = regularised_xy(P, g, d.info["eps"], d.info["eps_filter"])
     mats, bounds = projected_lmis(P, X, Y, g)
     _, v = build_projected(P, g)
     v["X"].value, v["Y"].value = X, Y
