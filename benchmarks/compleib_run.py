@@ -173,10 +173,10 @@ NOTES = """
 - **Riccati-started path** (`hinf_output_feedback`, step 2a): where D12 / D21 have full rank and
   the two Riccati solutions are positive definite, the scaling comes from the plant and two
   projected SDPs suffice; otherwise (most COMPleib plants: singular D12 or D21) the ladder runs.
-  A rung whose first (projected) solve ends optimal reuses its X, Y for the X/Y-balanced
-  coordinates of the γ-normalised plant (X, Y are invariant under the z, w normalisation), and
-  plants whose SGC program is estimated above 10 s (AC13, JE1, DLR2, CM2) make the final min-γ
-  solve and the reconstruction in the projected form first, SGC only as the fallback.
+  Plants whose SGC program is estimated above 10 s (AC13, JE1, DLR2, CM2) reuse the X, Y of a
+  rung's first solve, when it ends optimal, for the X/Y-balanced coordinates of the γ-normalised
+  plant (X, Y are invariant under that normalisation; no second locating solve) and make the
+  final min-γ solve and the reconstruction in the projected form first, SGC only as fallback.
 - **infimal**: D12 or D21 rank-deficient (or j-axis zeros): the optimum is not attained, X, Y grow
   without bound; with X, Y ⪯ ρI the LMI returns the infimal γ within the bound, flagged, and the
   controller still verifies. No Riccati reference exists for these (sb10ad's assumptions fail).

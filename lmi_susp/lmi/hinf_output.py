@@ -47,11 +47,11 @@ Method (what :func:`hinf_output_feedback` does):
    effect of each step on the quarter car is measured in ``docs/quarter_hinf.md`` and
    ``tests/test_quarter_hinf.py``. The two locating solves use the projected LMIs in X, Y only
    (:func:`build_projected`, ``formulation="hybrid"``), the last one the SGC form below. X and Y
-   are invariant under the z, w normalisation (γ ← c²γ is the congruence ``diag(I, cI, cI)``),
-   so when the first solve ends optimal its X, Y give the balancing coordinates directly and the
-   second locating solve is skipped. When the SGC program's estimated solve time exceeds
-   :data:`PROJECTED_FIRST_S` (COMPleib AC13, JE1, DLR2, CM2), the final min-γ solve and the
-   reconstruction (step 4) try the projected form first and the SGC form only as a fallback.
+   are invariant under the z, w normalisation (γ ← c²γ is the congruence ``diag(I, cI, cI)``).
+   When the SGC program's estimated solve time exceeds :data:`PROJECTED_FIRST_S` (COMPleib
+   AC13, JE1, DLR2, CM2), a first solve that ends optimal therefore gives the balancing
+   coordinates directly (the second locating solve is skipped), and the final min-γ solve and
+   the reconstruction (step 4) try the projected form first, the SGC form only as a fallback.
    Where sb10ad's assumptions hold but ``D21`` (``D12``) is square and invertible, the Riccati
    solution Y∞ (X∞) is singular and the optimum is approached only with unbounded X, Y
    (:func:`unbounded_xy_reason`, ``info["xy_unbounded"]``, stated in the message).
@@ -476,9 +476,9 @@ def _balance_xy(sp: GeneralizedPlant, v, max_cond: float = 1e6) -> GeneralizedPl
 def _phase1(sp: GeneralizedPlant, solver: str, eps: float, rho: float, normalise: bool,
             formulation: str = "hybrid", projected_final: bool = False):
     """min γ on ``sp``; with ``normalise`` a second solve on the γ-normalised plant and a third in
-    the X/Y-balanced coordinates of that solution (:func:`_balance_xy`) — in the hybrid form the
-    second solve is skipped when the first ends optimal (its X, Y are those of the normalised
-    plant); ``formulation``:
+    the X/Y-balanced coordinates of that solution (:func:`_balance_xy`) — with
+    ``projected_final`` (large programs) the second solve is skipped when the first ends optimal
+    (its X, Y are those of the normalised plant); ``formulation``:
     ``"projected"`` (:func:`build_projected`, X and Y only), ``"sgc"`` (:func:`build_lmis`) or
     ``"hybrid"`` (the first two solves, which only locate γ and the balancing coordinates,
     projected and marked ``(locate)``; the last one SGC, or with ``projected_final`` projected
@@ -527,10 +527,12 @@ def _phase1(sp: GeneralizedPlant, solver: str, eps: float, rho: float, normalise
         # which the -γI blocks match the rest of the LMI
         cz = 1.0 / float(g)
         sp = _scale_zw(sp, np.sqrt(cz))
-        if locate and si.status == OPTIMAL:
+        if locate and projected_final and si.status == OPTIMAL:
             # X, Y are invariant under z ← cz, w ← cw (γ ← c²γ; the congruence diag(I, cI, cI)
             # of both LMI forms), so an optimal first point already gives the balancing
-            # coordinates of the normalised plant: no second locating solve
+            # coordinates of the normalised plant: no second locating solve. Only for large
+            # programs: on small ones the second solve's better-conditioned X, Y pay (without
+            # it COMPleib ROC10 ends 8.0e-2, HF2D17 9.8e-3 higher; NN12 1.8e-4 lower)
             attempts.append(f"min γ, normalised by {cz:.3g} (locate): X, Y of the first solve "
                             "reused")
         else:
