@@ -30,7 +30,7 @@ def test_progress_path_matches_cvxpy_and_prints_each_iteration(monkeypatch, caps
     monkeypatch.setattr(S, "PROGRESS", True)
     monkeypatch.setattr(S, "PROGRESS_AFTER_S", -1.0)   # every program counts as long
     monkeypatch.setattr(S, "PROGRESS_EVERY_S", 0.0)    # a line per iteration
-    info = S.solve(prob)
+    info = S.solve(prob, warm_start=False)  # a cvxpy option the progress path must accept
     err = capsys.readouterr().err
     assert info.status == "optimal" and ref.status == cp.OPTIMAL
     assert abs(t.value - tr.value) <= 1e-9 * max(1.0, abs(tr.value))

@@ -186,7 +186,10 @@ class _FF:
 
     def solve(self, eps, solver):
         self.eps.value = eps
-        info = solve(self.problem, solver)
+        # warm_start=False: a new Clarabel solver for every ε, never one cvxpy updated from the
+        # previous ε (after one failed solve the updated solver failed at every later ε in the
+        # same pattern in lmi/dilated.py, commit eb3bb50)
+        info = solve(self.problem, solver, warm_start=False)
         ok = info.status in SOLVED and self.V.value is not None
         return (self.values() if ok else None), info
 

@@ -479,7 +479,9 @@ def h2_state_feedback(P, nu: int | None = None, *, ny: int | None = None, solver
         d2 = _h2_pass(P2, solver, path=tightening(solver))
         if d2.K is not None and (d2.status == OPTIMAL or d.status != OPTIMAL):
             d2.controller = d2.K @ T2i
-            d2.solver.attempts = d.solver.attempts + [f"refined: {a}" for a in d2.solver.attempts]
+            d2.solver = SolverInfo.merged(  # both passes' times and iterations
+                [d.solver, d2.solver], d2.solver.status,
+                d.solver.attempts + [f"refined: {a}" for a in d2.solver.attempts])
             d = d2
             Pd = P2
         else:

@@ -69,6 +69,7 @@ def _clarabel_with_progress(prob: cp.Problem, opts: dict) -> None:
     import scipy.sparse as sp
     from cvxpy.reductions.solvers.conic_solvers.clarabel_conif import dims_to_solver_cones
 
+    opts = {k: v for k, v in opts.items() if k != "warm_start"}  # a new solver every time
     t0 = time.perf_counter()
     data, chain, inverse = prob.get_problem_data(cp.CLARABEL, solver_opts=dict(opts))
     compile_s = time.perf_counter() - t0
@@ -116,8 +117,10 @@ def solve(prob: cp.Problem, solver: str = "clarabel", **settings) -> SolverInfo:
                 _clarabel_with_progress(prob, opts)
             else:
                 prob.solve(solver=name, **opts)
-    except cp.error.SolverError as err:
-        return SolverInfo(name=solver, status=FAILED, setup_s=time.perf_counter() - t0,
+    except cp.error.SolverError as err:  # compile time as recorded; the rest was the solver's
+        wall = time.perf_counter() - t0
+        setup_s = min(float(prob.compilation_time or 0.0), wall)
+        return SolverInfo(name=solver, status=FAILED, setup_s=setup_s, solve_s=wall - setup_s,
                           attempts=[f"{solver}: {err}"])
     status = _STATUS.get(prob.status, FAILED)
     stats = prob.solver_stats
