@@ -65,7 +65,18 @@ def test_default_design_solves_one_lmi_at_the_riccati_level(n, abscissa):
 def test_large_plants_default_and_riccati_route(n):
     P = random_plant(n, n)
     _gamma_matches_reference(P, "riccati")
-    _gamma_matches_reference(P, "sdp")
+    d = _gamma_matches_reference(P, "sdp")
+    assert d.info["backoff_objective"] == "feasibility"
+
+
+def test_large_program_is_one_feasibility_lmi_in_riccati_coordinates():
+    """A 40-state plant (one min-gain solve estimated > LARGE_LEVEL_S): one SDP, the
+    feasibility LMI with X ≻ 0 by a Frobenius ball (hinf._large_level); γ* is the Hamiltonian
+    bisection's, the gain is certified (closed-loop Hamiltonian norm ≤ γ_b, LMIs in numpy)."""
+    d = _gamma_matches_reference(random_plant(40, 40), "sdp")
+    assert d.info["backoff_objective"] == "feasibility"
+    assert d.solver.attempts == ["LMI at the Riccati level (feasibility, Riccati coordinates): "
+                                 "clarabel: optimal"]
 
 
 def test_bracket_is_tight_by_the_game_riccati_test():

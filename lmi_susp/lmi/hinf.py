@@ -264,7 +264,12 @@ def fixed_level_state_feedback(P, *, solver: str = "clarabel", backoff: float = 
     min-γ program; the Riccati route's gains are 910 / 2.5·10³.) No min-γ solve: γ* is the Riccati value (``info["gamma_opt_source"] =
     "riccati"``, the bracket in ``info["riccati_bracket"]``), and the returned gain is certified
     at ``γ_b`` by the LMI, re-evaluated in numpy in ``Design.lmis``. A point the solver calls
-    inaccurate is accepted only if those LMIs hold strictly.
+    inaccurate is accepted only if those LMIs hold strictly. When one min-gain solve is
+    estimated above :data:`LARGE_LEVEL_S` seconds (about 38 states and more), the LMI is instead
+    one feasibility problem in the regularised Riccati solution's coordinates
+    (:func:`_large_level`, ``info["backoff_objective"] = "feasibility"``; 60 states: one solve,
+    13 iterations, 4.9 s CPU against 54–58 s for the min-gain program), with the min-gain
+    program as its fallback.
 
     Parameters
     ----------
@@ -292,20 +297,26 @@ def fixed_level_state_feedback(P, *, solver: str = "clarabel", backoff: float = 
     if backoff_objective not in ("min_gain", "margin"):
         raise ValueError(f"unknown backoff_objective {backoff_objective!r}")
     n, m = P.n, P.nu
-    check_dimensions(n * (n + 1) // 2 + m * n + 1, [n + P.nw + P.nz, n],
-                     "state-feedback LMI program (route: riccati needs no SDP)")
+    size = check_dimensions(n * (n + 1) // 2 + m * n + 1, [n + P.nw + P.nz, n],
+                            "state-feedback LMI program (route: riccati needs no SDP)")
     t0 = time.perf_counter()
     Pn, S, lo, hi, gb = _bracket(P, scaling, backoff)
     info = {"gamma_opt_source": "riccati", "riccati_bracket": [lo / S.gz, hi / S.gz],
             "riccati_s": time.perf_counter() - t0, "backoff": backoff}
     c = 1.0 / hi  # w scaled so that the scaled optimum is 1
     Ps = type(Pn).from_matrices(Pn.A, c * Pn.B1, Pn.B2, Pn.C1, None, c * Pn.D11, Pn.D12)
+    cert = None
+    if size.seconds() > LARGE_LEVEL_S and (cert := riccati_certificate(Pn, gb)) is not None:
+        d = _large_level(Ps, Pn, S, gb, cert, backoff, solver, info)
+        if d is not None:
+            return d
+        info["large_program"] = "feasibility solve failed; min-gain program tried"
     kinds = ["min_gain", "margin"] if backoff_objective == "min_gain" else ["margin"]
     r = _level_solve(Ps, 1.0 + backoff, kinds, solver, "")
     if r["K"] is not None and (r["strict"] or r["cond_X"] > 1e3):
         # second pass in coordinates where an X is the identity: the regularised Riccati
         # solution's X = γ_b P_ε⁻¹ where it exists (the first X otherwise, as the min-γ program)
-        cert = riccati_certificate(Pn, gb)
+        cert = cert or riccati_certificate(Pn, gb)
         X2 = gb * np.linalg.inv(-cert[1]["P>0"]) if cert is not None else r["X"]
         T2, T2i = solution_coordinates(X2)
         r2 = _level_solve(Ps.transformed(T2, T2i), 1.0 + backoff, kinds, solver, "refined: ")
@@ -327,6 +338,58 @@ def fixed_level_state_feedback(P, *, solver: str = "clarabel", backoff: float = 
                 cond_X=r["cond_X"], gain_norm=float(np.linalg.norm(K, 2)))
     return Design(method="sf_hinf", status=OPTIMAL, controller=K, gamma_opt=hi / S.gz,
                   gamma=gb / S.gz, solver=rec, lmis=r["lmis"], info=info)
+
+
+#: Estimated time [s] of one solve (:meth:`lmi_susp.lmi.size.ProgramSize.seconds`, 25 iterations)
+#: above which the LMI at the Riccati level is solved as a feasibility problem in Riccati
+#: coordinates (:func:`_large_level`) instead of the min-gain program, which takes 2–4 solves
+#: of 27–132 iterations (about 38 states and up with 3 w, 3 u, 6 z).
+LARGE_LEVEL_S = 3.0
+
+
+def _large_level(Ps, Pn, S, gb: float, cert, backoff: float, solver: str, info: dict):
+    """The LMI of :func:`fixed_level_state_feedback` for a large plant: in coordinates where the
+    regularised Riccati solution ``X_ε = γ_b P_ε⁻¹`` is the identity, find any ``(X, Y)`` with
+    ``BRL(X, Y) ⪯ −δI`` and ``‖X − sI‖_F ≤ s − δ`` (``δ`` = ``STRICT``; the second-order cone
+    implies ``λ_min(X) ≥ s − ‖X − sI‖₂ ≥ δ``, so no order-n PSD cone for ``X ≻ 0``). ``X = I`` with
+    the Riccati gain is strictly feasible, so the restriction is never empty. Measured at 60
+    states (benchmarks/bench_scale.py ``sf_feas_soc``): 13 iterations, 5.1–5.3 s CPU, against
+    61 iterations / 58 s for the min-gain program. No gain-size objective: the point returned is
+    the solver's (analytic-centre-like) interior point. ``None`` when the solve does not give a
+    point whose LMIs hold strictly in numpy."""
+    T2, T2i = solution_coordinates(gb * np.linalg.inv(-cert[1]["P>0"]))
+    Pr = Ps.transformed(T2, T2i)
+    n, m = Pr.n, Pr.nu
+    X = cp.Variable((n, n), symmetric=True)
+    Y = cp.Variable((m, n))
+    sc = cp.Variable()
+    level = 1.0 + backoff
+    M = _sf_brl(Pr, X, Y, level)
+    prob = cp.Problem(cp.Minimize(0), [M << -STRICT * np.eye(M.shape[0]),
+                                       cp.norm(X - sc * np.eye(n), "fro") <= sc - STRICT])
+
+    def numeric():
+        if X.value is None or Y.value is None:
+            return None
+        Xv = sym(X.value)
+        return {"brl": _sf_brl(Pr, Xv, Y.value, level), "X>0": -Xv}
+
+    def strictly_feasible():
+        mats = numeric()
+        return mats is not None and holds(mats, strict=True)
+
+    _, last, rec = solve_path([("LMI at the Riccati level (feasibility, Riccati coordinates)",
+                                prob, {})], solver, accept=accept_strict(strictly_feasible, {}))
+    mats = numeric()
+    if last.status not in SOLVED or mats is None or not holds(mats, strict=True):
+        return None
+    Xv = sym(X.value)
+    K = S.unscale_state_gain(-gain(Y.value, Xv) @ T2i)
+    info.update(backoff_objective="feasibility", backoff_status=last.status, scaling=S.method,
+                cond_X=float(np.linalg.cond(Xv)), gain_norm=float(np.linalg.norm(K, 2)),
+                large_program=f"estimated > {LARGE_LEVEL_S:g} s: feasibility in Riccati coordinates")
+    return Design(method="sf_hinf", status=OPTIMAL, controller=K, gamma_opt=info["riccati_bracket"][1],
+                  gamma=gb / S.gz, solver=rec, lmis=mats, info=info)
 
 
 def _worse(r2: dict, r: dict, objective: str) -> bool:
