@@ -10,7 +10,13 @@
 - :mod:`.hinf` — bounded real lemma (analysis) and state-feedback H∞ / L2-gain synthesis (the
   one-vertex program of :mod:`.mixed`, pole regions and extra constraints included);
 - :mod:`.h2` — LQR as an SDP and H2 state feedback;
+- :mod:`.hinf_riccati` — the game Riccati bracket of γ* and the Riccati route of state-feedback H∞;
 - :mod:`.hinf_output` — full-order output-feedback H∞ synthesis (projected and SGC LMIs);
+- :mod:`.hinf_output_riccati` — the Riccati route of output-feedback H∞ (sb10ad bracket,
+  regularised Riccati X, Y, LMIs checked in numpy; no SDP);
+- :mod:`.reuse` — compiled cvxpy programs reused across sweep points (DPP);
+- :mod:`.requirement_driven`, :mod:`.of_constrained` — redesign for margins / bandwidth, and
+  constrained output feedback;
 - :mod:`.dissipative` — Anubi & Crane Theorem 6.2 (seed 002);
 - :mod:`.regions` — LMI pole regions;
 - :mod:`.channels` — performance channels and the scaling helpers shared by the robust programs;
