@@ -184,12 +184,11 @@ NOTES = """
 - **optimal (γ* inaccurate)**: the min-γ solve only stopped "inaccurate"; γ* is its last iterate
   (not an optimum), but the controller's γ is certified and verified.
 - **infeasible**: REA4 has an unstable mode that u cannot reach (PBH test): no stabilising
-  controller exists, which the method reports before any SDP. **EB5 is a wrong verdict**: its
-  mode −4e-5 ± 400j (ζ = 1e-7) is stable, but the PBH pre-check (`lmi/assumptions.py`,
-  ``Re λ ≥ −1e-9·scale`` with the scale of A) calls it unstable and unreachable; sb10ad solves
-  EB5 (γ = 1.79729). Open: the test should be relative to each mode, as `check.verify.hurwitz`.
+  controller exists, which the method reports before any SDP. EB5 (mode −4e-5 ± 400j, ζ = 1e-7),
+  a wrong PBH verdict in the run of 2026-12-16, is now solved and matches sb10ad (+1.6e-6).
 - **timeout after N s**: the plant ran in a forked child process killed after N s of wall-clock
-  time (the machine was shared: load average 7–9 during the run, so wall ≈ 3–4 × CPU time).
+  time; JE1, DLR2 and CM2 (below). The machine was shared (load average 3–9), so wall time is
+  1.1–2 × CPU time (AC13: 140 s wall, 90 s CPU).
 - **not run**: nx > 60 (BDT2, CM3, HF1, NN18), outside the range issue 13 asks for.
 - Verified norms far below γ* (ROC5, NN10; UWV) are singular plants whose infimum is ≈ 0 or
   poorly resolved: γ* and γ are then only certified upper bounds.
@@ -201,7 +200,7 @@ SLICOT's level is achievable on all three: sb10ad bisected to its best verified 
 of its controllers are Hurwitz with Hamiltonian-bisection norms equal to these levels (to 9
 digits). The LMI optimum is the same number in theory; what differs is the *shape* of the
 optimum. All three have D21 square and invertible (n_y = n_w; AC4 2×2, HE6 and JE3 6×6), the
-only plants with a SLICOT reference that do (the five that match have n_y < n_w). Then the
+only plants with a SLICOT reference that do (the six that match have n_y < n_w). Then the
 filter Riccati equation loses its constant term, and Y∞ (at 1.001 × the sb10ad bracket, γ-
 normalised plant) has the rank of the unstable part of A − B1D21⁻¹C2:
 
@@ -232,6 +231,32 @@ So the rows are labelled infimal with the rank of Y∞ (`info["xy_unbounded"]`,
 `lmi.hinf_output.unbounded_xy_reason`); their controllers verify at the certified γ.
 `tests/test_compleib.py` checks the reason without the LMI (ranks against the eigenvalue count,
 growth ≥ 50× on sb10ad's own certificates) and the AC4 row (fast; HE6, JE3 slow-marked).
+
+## The 400 s timeouts (issue 13, item 4)
+
+Profiled with `lmi.solve.PROGRESS = True` (every Clarabel solve timed), load average 2–7:
+
+- **AC13** (n = 28; D21 rank-deficient, so no Riccati start): before this session 5 SDPs —
+  Gramian rung: min γ (projected, 47 iterations, 62 s wall / 33 s CPU, optimal); the same on
+  the γ-normalised plant (Clarabel numerical error, 35 / 22 s); repeated in SGC form (39
+  iterations, 162 / 100 s); X/Y-balanced final SGC (38, 105 / 91 s); reconstruction SGC (41,
+  160 / 103 s): **524 s wall, 348 s CPU**, γ* 156.22832. Now 3 SDPs — min γ (projected,
+  optimal), its X, Y reused for the balanced coordinates of the normalised plant (they are
+  invariant under the z/w normalisation), final min γ projected (optimal), reconstruction
+  projected + explicit SGC variables (stopped 'inaccurate', certified): **140 s wall, 90 s
+  CPU**, γ* 156.2303, verified ‖T‖∞ 156.231 ≤ γ 157.793 (the state-feedback bound is 156.2222).
+- **JE1** (n = 30; D21 rank-deficient): still a timeout. The solves are few but long: min γ
+  (projected) needs **333 iterations** (174 s wall / 183 s CPU, optimal; the relative gap
+  hovers between 1e-8 and 1e-9 for ~150 iterations); final min γ projected 159 iterations,
+  'inaccurate' (70 / 93 s) → SGC 206 iterations, optimal (271 / 333 s); reconstruction projected
+  217 iterations (97 / 130 s) not certified → SGC reconstruction started; stopped by a 660 s
+  limit (≈ 800 s CPU). Loosening the tolerance does not help: the first solve at 1e-7 stops after
+  70 iterations (41 s CPU) at γ 6.385, at 1e-8 after 125 (72 s) at γ 5.667 — γ is still falling
+  at the end, the behaviour of a singular problem whose infimum is approached with growing X, Y.
+- **DLR2** (n = 40, n_z = 42) and **CM2** (n = 60): not profiled this session. Size estimates
+  (`lmi/size.py`, Clarabel per iteration on this machine): projected program 3.4 s (DLR2) and
+  6.8 s (CM2) per iteration, SGC 5.0 s and 13.8 s; at the 40–50 iterations of a well-behaved
+  solve, CM2's first projected solve alone takes ≈ 300 s, so three solves cannot fit 400 s.
 """
 
 
