@@ -173,7 +173,7 @@ NOTES = """
 - **Riccati-started path** (`hinf_output_feedback`, step 2a): where D12 / D21 have full rank and
   the two Riccati solutions are positive definite, the scaling comes from the plant and two
   projected SDPs suffice; otherwise (most COMPleib plants: singular D12 or D21) the ladder runs.
-  Plants whose SGC program is estimated above 10 s (AC13, JE1, DLR2, CM2) reuse the X, Y of a
+  Plants whose SGC program is estimated above 10 s (AC13, JE1, DLR2, CM2, EB5) reuse the X, Y of a
   rung's first solve, when it ends optimal, for the X/Y-balanced coordinates of the γ-normalised
   plant (X, Y are invariant under that normalisation; no second locating solve) and make the
   final min-γ solve and the reconstruction in the projected form first, SGC only as fallback.

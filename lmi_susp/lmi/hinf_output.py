@@ -49,7 +49,7 @@ Method (what :func:`hinf_output_feedback` does):
    (:func:`build_projected`, ``formulation="hybrid"``), the last one the SGC form below. X and Y
    are invariant under the z, w normalisation (γ ← c²γ is the congruence ``diag(I, cI, cI)``).
    When the SGC program's estimated solve time exceeds :data:`PROJECTED_FIRST_S` (COMPleib
-   AC13, JE1, DLR2, CM2), a first solve that ends optimal therefore gives the balancing
+   AC13, JE1, DLR2, CM2, EB5), a first solve that ends optimal therefore gives the balancing
    coordinates directly (the second locating solve is skipped), and the final min-γ solve and
    the reconstruction (step 4) try the projected form first, the SGC form only as a fallback.
    Where sb10ad's assumptions hold but ``D21`` (``D12``) is square and invertible, the Riccati
