@@ -159,7 +159,12 @@ def _passes(plants, rows, names, S: Scaling, gscale, solver, backoff, method) ->
     mats_b = _lmis(plants, rows, X, Y, mu_b, names)
     strict = [sym(M) << -STRICT * np.eye(M.shape[0]) for M in mats_b.values()]
     infos = [info]
-    for kind in ("min_gain", "margin"):
+    # the min-gain solve at Clarabel's tight defaults (1e-9), then at its own (1e-8) — at 1e-9 it
+    # can stall "inaccurate" on the full car (cvxpy 1.9.4), and the largest-margin fallback then
+    # returns a gain of 4e8 with a 4300 Hz loop pole — and only then the margin
+    loose = {"tol_gap_abs": 1e-8, "tol_gap_rel": 1e-8, "tol_feas": 1e-8} if solver == "clarabel" else None
+    steps = [("min_gain", {})] + ([("min_gain", loose)] if loose else []) + [("margin", {})]
+    for kind, settings in steps:
         t = cp.Variable()
         if kind == "min_gain":
             cons = strict + min_gain_constraints(Y, X, t)
@@ -167,9 +172,10 @@ def _passes(plants, rows, names, S: Scaling, gscale, solver, backoff, method) ->
         else:
             prob_b = cp.Problem(cp.Maximize(t), [sym(M) << -t * np.eye(M.shape[0])
                                                  for M in mats_b.values()] + [t <= 1])
-        info_b = solve(prob_b, solver)
+        info_b = solve(prob_b, solver, **settings)
         infos.append(info_b)
-        attempts += [f"back-off ({kind}): {a}" for a in info_b.attempts]
+        label = kind + (", tolerance 1e-8" if settings else "")
+        attempts += [f"back-off ({label}): {a}" for a in info_b.attempts]
         accepted = info_b.status == OPTIMAL or (
             info_b.status == INACCURATE and X.value is not None
             and holds(_lmis(plants, rows, sym(X.value), Y.value, mu_b, names), tol=0.0, strict=True))
@@ -253,7 +259,7 @@ def constrained_hinf_state_feedback(P: GeneralizedPlant, peaks: dict, energy: fl
         rows2 = [[(c @ T2, dd) for c, dd in rs] for rs in rows]
         d2 = _passes(plants2, rows2, names, S2, gscale, solver, backoff, method)
         attempts = d.solver.attempts + [f"refined: {a}" for a in d2.solver.attempts]
-        if d2.ok and (not d.ok or d2.gamma <= d.gamma * (1 + 1e-9)):
+        if d2.ok and (not d.ok or d2.gamma <= d.gamma * (1 + 1e-9) or _gentler(d2, d)):
             d, d2 = d2, d
         # the record of the design kept lists (and times) both passes, the other's too
         d.solver = SolverInfo.merged([d2.solver, d.solver], d.solver.status, attempts)
@@ -267,6 +273,15 @@ def constrained_hinf_state_feedback(P: GeneralizedPlant, peaks: dict, energy: fl
         if names:  # γ bounds the performance channel only, not the whole w → z map
             d.gamma = None
     return d
+
+
+def _gentler(d2: Design, d: Design) -> bool:
+    """The refined pass's min-gain gain against a first pass that fell back to the largest margin,
+    at a level at most 1e-6 higher: the gain is what the back-off is for (full car: the margin
+    fallback's ‖K‖ 3.8e8 with a 4300 Hz loop pole)."""
+    return (d2.info.get("backoff_objective") == "min_gain"
+            and d.info.get("backoff_objective") == "margin"
+            and d2.gamma <= d.gamma * (1 + 1e-6))
 
 
 def binding_limits(design_with, peaks: dict) -> list[str]:

@@ -285,7 +285,8 @@ def meet_requirements(plant, design: Design, synthesis: dict, spec: dict, enforc
     if not bad:
         return None
     opts = {k: synthesis[k] for k in ("scaling",) if k in synthesis}
-    if method == "hinf_of":
+    if method == "hinf_of":  # the redesign keeps the problem's LMI formulation
+        opts.update({k: synthesis[k] for k in ("formulation",) if k in synthesis})
         new = requirement_driven_output_feedback(plant, loop, solver=solver, **opts)
     else:
         new = requirement_driven_state_feedback(
