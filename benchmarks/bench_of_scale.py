@@ -26,7 +26,6 @@ from __future__ import annotations
 import argparse
 import json
 import resource
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -76,15 +75,9 @@ def run_one(route: str, n: int) -> dict:
 
 
 def _child(route: str, n: int, timeout: float) -> dict:
-    cmd = [sys.executable, __file__, "--one", route, str(n)]
-    try:
-        res = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
-    except subprocess.TimeoutExpired:
-        return {"route": route, "n": n, "status": f"timeout {timeout:g} s"}
-    lines = [ln for ln in res.stdout.splitlines() if ln.startswith("{")]
-    if res.returncode != 0 or not lines:
-        return {"route": route, "n": n, "status": f"error {res.returncode}: {res.stderr.strip()[-200:]}"}
-    return json.loads(lines[-1])
+    from bench_scale import run_child
+
+    return run_child(__file__, ["--one", route, n], {"route": route, "n": n}, timeout)
 
 
 def _fmt(key: str, v) -> str:

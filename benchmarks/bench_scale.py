@@ -331,17 +331,24 @@ def run_case(case: str, n: int) -> dict:
     return row
 
 
-def _child(case: str, n: int, timeout: float) -> dict:
-    cmd = [sys.executable, __file__, "--child", case, str(n)]
+def run_child(script: str, args, row: dict, timeout: float) -> dict:
+    """Run ``python script *args`` in its own process (its peak RSS is its own) and return the
+    last JSON line it prints; ``row`` with a ``status`` of ``timeout …`` / ``error: …`` otherwise.
+    Shared by this script and benchmarks/bench_of_scale.py."""
+    cmd = [sys.executable, script, *map(str, args)]
     try:
         out = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
     except subprocess.TimeoutExpired:
-        return {"case": case, "n": n, "status": f"timeout {timeout:g} s"}
+        return {**row, "status": f"timeout {timeout:g} s"}
     lines = [ln for ln in out.stdout.splitlines() if ln.startswith("{")]
-    if not lines:
+    if out.returncode != 0 or not lines:
         last = (out.stderr.strip().splitlines() or [f"exit code {out.returncode}"])[-1]
-        return {"case": case, "n": n, "status": "error: " + last[:120]}
+        return {**row, "status": "error: " + last[:120]}
     return json.loads(lines[-1])
+
+
+def _child(case: str, n: int, timeout: float) -> dict:
+    return run_child(__file__, ["--child", case, n], {"case": case, "n": n}, timeout)
 
 
 def markdown(rows) -> str:

@@ -139,13 +139,15 @@ def classify_h2(i: int, method: str, d12_scale: float = 1.0) -> dict:
             return row
         if ref:
             row["gamma_rel_gap"] = (cost - ref) / ref
-    if passed:
-        row["class"] = "exit0"
-    elif row["riccati_cost"] is None:
-        row["class"] = "honest_exit1"
-    else:
-        row["class"] = "unjustified_exit1"
+    row["class"] = _verdict(passed, row["riccati_cost"])
     return row
+
+
+def _verdict(passed: bool, reference) -> str:
+    """``exit0`` / ``honest_exit1`` (no reference solution either) / ``unjustified_exit1``."""
+    if passed:
+        return "exit0"
+    return "honest_exit1" if reference is None else "unjustified_exit1"
 
 
 def classify(i: int, method: str = "sf_hinf", d12_scale: float = 1.0) -> dict:
@@ -177,12 +179,7 @@ def classify(i: int, method: str = "sf_hinf", d12_scale: float = 1.0) -> dict:
         if passed and (not stable or norm > d.gamma * (1 + 1e-6)):
             row["class"] = "false_pass"
             return row
-    if passed:
-        row["class"] = "exit0"
-    elif row["riccati_gamma"] is None:
-        row["class"] = "honest_exit1"
-    else:
-        row["class"] = "unjustified_exit1"
+    row["class"] = _verdict(passed, row["riccati_gamma"])
     if d.gamma_opt is not None and row["riccati_gamma"]:
         row["gamma_rel_gap"] = (d.gamma_opt - row["riccati_gamma"]) / row["riccati_gamma"]
     return row

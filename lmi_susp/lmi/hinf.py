@@ -368,16 +368,7 @@ def _large_level(Ps, Pn, S, gb: float, cert, backoff: float, solver: str, info: 
     prob = cp.Problem(cp.Minimize(0), [M << -STRICT * np.eye(M.shape[0]),
                                        cp.norm(X - sc * np.eye(n), "fro") <= sc - STRICT])
 
-    def numeric():
-        if X.value is None or Y.value is None:
-            return None
-        Xv = sym(X.value)
-        return {"brl": _sf_brl(Pr, Xv, Y.value, level), "X>0": -Xv}
-
-    def strictly_feasible():
-        mats = numeric()
-        return mats is not None and holds(mats, strict=True)
-
+    numeric, strictly_feasible = _level_checks(Pr, X, Y, level)
     _, last, rec = solve_path([("LMI at the Riccati level (feasibility, Riccati coordinates)",
                                 prob, {})], solver, accept=accept_strict(strictly_feasible, {}))
     mats = numeric()
@@ -390,6 +381,23 @@ def _large_level(Ps, Pn, S, gb: float, cert, backoff: float, solver: str, info: 
                 large_program=f"estimated > {LARGE_LEVEL_S:g} s: feasibility in Riccati coordinates")
     return Design(method="sf_hinf", status=OPTIMAL, controller=K, gamma_opt=info["riccati_bracket"][1],
                   gamma=gb / S.gz, solver=rec, lmis=mats, info=info)
+
+
+def _level_checks(P, X, Y, level: float):
+    """``(numeric, strictly_feasible)`` for the fixed-level program in the variables ``X, Y`` on
+    ``P``: ``numeric()`` re-evaluates its LMIs (BRL, ``X ≻ 0``) in numpy at the solver's point
+    (``None`` before a solve), ``strictly_feasible()`` says whether they all hold strictly."""
+    def numeric():
+        if X.value is None or Y.value is None:
+            return None
+        Xv = sym(X.value)
+        return {"brl": _sf_brl(P, Xv, Y.value, level), "X>0": -Xv}
+
+    def strictly_feasible():
+        mats = numeric()
+        return mats is not None and holds(mats, strict=True)
+
+    return numeric, strictly_feasible
 
 
 def _worse(r2: dict, r: dict, objective: str) -> bool:
@@ -417,15 +425,7 @@ def _level_solve(Ps, level: float, kinds, solver: str, label: str) -> dict:
             return cp.Problem(cp.Minimize(t), [M << -STRICT * I] + min_gain_constraints(Y, X, t))
         return cp.Problem(cp.Maximize(t), [M << -t * I, X >> t * np.eye(n), t <= 1])
 
-    def numeric():
-        if X.value is None or Y.value is None:
-            return None
-        Xv = sym(X.value)
-        return {"brl": _sf_brl(Ps, Xv, Y.value, level), "X>0": -Xv}
-
-    def strictly_feasible():
-        mats = numeric()
-        return mats is not None and holds(mats, strict=True)
+    numeric, strictly_feasible = _level_checks(Ps, X, Y, level)
 
     accepted = {}
     accept = accept_strict(strictly_feasible, accepted)
