@@ -173,7 +173,7 @@ def test_literature_limits_at_a_smaller_energy_budget():
     assert energy_peak_bounds(cl, E)[0] > lim["susp_defl"]
 
 
-def test_solver_record_counts_every_solve(monkeypatch):
+def test_solver_record_counts_every_solve(monkeypatch, bench_plant):
     """``Design.solver`` lists and times every solve, the failed back-off attempts and a refined
     pass that is not kept included: compared with a counter wrapped around the module's
     ``solve``. Seeded 10-state plant of benchmarks/bench_scale.py, z[0] limited to its
@@ -183,17 +183,9 @@ def test_solver_record_counts_every_solve(monkeypatch):
 
     calls, orig = [], ep.solve
     monkeypatch.setattr(ep, "solve", lambda *a, **k: calls.append(orig(*a, **k)) or calls[-1])
-    n = 10
-    rng = np.random.default_rng(n)
-    A = rng.standard_normal((n, n))
-    A -= (np.max(np.linalg.eigvals(A).real) + 0.5) * np.eye(n)
-    C1 = np.vstack([rng.standard_normal((3, n)), np.zeros((3, n))])
-    D12 = np.vstack([np.zeros((3, 3)), np.eye(3)])
-    B1 = rng.standard_normal((n, 3))
-    from lmi_susp.plant import GeneralizedPlant
-    P = GeneralizedPlant.from_matrices(A, B1, rng.standard_normal((n, 3)), C1, None, None, D12)
-    Wc = sla.solve_continuous_lyapunov(A, -B1 @ B1.T)
-    d = constrained_hinf_state_feedback(P, {"z[0]": float(np.sqrt(C1[0] @ Wc @ C1[0]))}, 1.0)
+    P = bench_plant(10)
+    Wc = sla.solve_continuous_lyapunov(P.A, -P.B1 @ P.B1.T)
+    d = constrained_hinf_state_feedback(P, {"z[0]": float(np.sqrt(P.C1[0] @ Wc @ P.C1[0]))}, 1.0)
     assert d.ok and len(calls) > 3
     assert len(d.solver.attempts) == len(calls)
     assert d.solver.iterations == sum(c.iterations or 0 for c in calls)

@@ -298,18 +298,7 @@ def test_robust_analysis_of_a_given_gain():
     assert robust_hinf_analysis(V, d.K, nominal=nom).gamma <= d.gamma * (1 + 1e-6)
 
 
-def bench_plant(n):
-    """The seeded plant of benchmarks/bench_scale.py (stable A, 3 w, 3 u, z = [C1 x; u])."""
-    rng = np.random.default_rng(n)
-    A = rng.standard_normal((n, n))
-    A -= (np.max(np.linalg.eigvals(A).real) + 0.5) * np.eye(n)
-    C1 = np.vstack([rng.standard_normal((3, n)), np.zeros((3, n))])
-    D12 = np.vstack([np.zeros((3, 3)), np.eye(3)])
-    B1 = rng.standard_normal((n, 3))
-    return GeneralizedPlant.from_matrices(A, B1, rng.standard_normal((n, 3)), C1, None, None, D12)
-
-
-def test_solver_record_counts_both_passes(monkeypatch):
+def test_solver_record_counts_both_passes(monkeypatch, bench_plant):
     """``Design.solver`` lists and times every solve made, the refined pass included whichever
     pass is kept: compared with a counter wrapped around :func:`lmi_susp.lmi.solve.solve` (on
     this 8-state plant the first X has cond > 10³, so a second pass runs; the record used to
@@ -327,7 +316,7 @@ def test_solver_record_counts_both_passes(monkeypatch):
 
 
 @pytest.mark.slow  # 3 dilated solves at 20 states: 8–22 s
-def test_dilated_solves_each_eps_afresh():
+def test_dilated_solves_each_eps_afresh(bench_plant):
     """After a failed solve of the dilated program (ε = 10⁻⁴/ρ on the seeded 20-state,
     2-vertex plant of benchmarks/bench_scale.py ends in a Clarabel NumericalError), the next ε
     is solved as by a program built anew — cvxpy's cached solver had made every later ε fail
