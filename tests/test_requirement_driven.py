@@ -130,3 +130,22 @@ def test_output_feedback_that_cannot_meet_a_requirement_fails_naming_it():
 
     K0 = hinf_output_feedback(P, backoff=0.01).controller
     assert np.max(np.linalg.eigvals(np.asarray(K0.A)).real) > 0  # unstable controller, by eigenvalues
+
+
+def test_output_feedback_redesign_keeps_the_riccati_route():
+    """``route: riccati`` problems are redesigned by the Riccati route at every back-off level
+    (no SDP): the one-state plant ẋ = −x + w₁ + u, z = [x; u], y = x + w₂ (γ* = √3 − 1 by hand,
+    hinf_output_feedback's docstring). A met requirement returns the first level's design; an
+    impossible one (disk margin 10) lists all five levels, each from the Riccati route."""
+    import numpy as np
+
+    from lmi_susp.plant import GeneralizedPlant
+
+    P = GeneralizedPlant.from_matrices([[-1.0]], [[1.0, 0.0]], [[1.0]], [[1.0], [0.0]],
+                                       [[1.0]], D12=[[0.0], [1.0]], D21=[[0.0, 1.0]])
+    d = requirement_driven_output_feedback(P, {"max_pole_hz": 1e3}, route="riccati")
+    assert d.ok and d.info["route"] == "riccati" and "sb10ad" in d.solver.name
+    assert abs(d.gamma_opt - (np.sqrt(3) - 1)) < 1e-5
+    bad = requirement_driven_output_feedback(P, {"disk_margin": 10.0}, route="riccati")
+    assert bad.status == "failed" and len(bad.info["requirement_search"]) == 5
+    assert "disk_margin" in bad.message

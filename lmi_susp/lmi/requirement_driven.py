@@ -196,7 +196,8 @@ def requirement_driven_state_feedback(plant, spec: dict, *, vertices=None, objec
 
 
 def requirement_driven_output_feedback(plant, spec: dict, *, solver: str = "clarabel",
-                                       backoffs=(0.01, 0.1, 0.3, 1.0, 3.0), **options) -> Design:
+                                       backoffs=(0.01, 0.1, 0.3, 1.0, 3.0), route: str = "sdp",
+                                       **options) -> Design:
     """Full-order H∞ output feedback at increasing back-off levels until the loop requirements of
     ``spec`` hold (module docstring).
 
@@ -207,7 +208,10 @@ def requirement_driven_output_feedback(plant, spec: dict, *, solver: str = "clar
         Requirements; the loop ones (:data:`LOOP_REQUIREMENTS`) are checked.
     backoffs : sequence of float
         Back-off levels tried in order (γ = (1 + backoff)·γ*).
-    **options : passed to :func:`lmi_susp.lmi.hinf_output.hinf_output_feedback`.
+    route : "sdp" | "riccati"
+        The design at each level: :func:`lmi_susp.lmi.hinf_output.hinf_output_feedback` (SDP) or
+        :func:`lmi_susp.lmi.hinf_output_riccati.riccati_output_feedback` (no SDP).
+    **options : passed to that function.
 
     Returns
     -------
@@ -218,11 +222,15 @@ def requirement_driven_output_feedback(plant, spec: dict, *, solver: str = "clar
         then lowest γ) missed.
     """
     from .hinf_output import hinf_output_feedback
+    from .hinf_output_riccati import riccati_output_feedback
 
     loop = _loop_spec(spec)
     attempts, best = [], None
     for b in backoffs:
-        d = hinf_output_feedback(plant, solver=solver, backoff=b, **options)
+        if route == "riccati":
+            d = riccati_output_feedback(plant, backoff=b, **options)
+        else:
+            d = hinf_output_feedback(plant, solver=solver, backoff=b, **options)
         rec = {"backoff": b, "status": d.status, "gamma": d.gamma, "failed": []}
         attempts.append(rec)
         if not d.ok:
@@ -285,9 +293,11 @@ def meet_requirements(plant, design: Design, synthesis: dict, spec: dict, enforc
     if not bad:
         return None
     opts = {k: synthesis[k] for k in ("scaling",) if k in synthesis}
-    if method == "hinf_of":  # the redesign keeps the problem's LMI formulation
-        opts.update({k: synthesis[k] for k in ("formulation",) if k in synthesis})
-        new = requirement_driven_output_feedback(plant, loop, solver=solver, **opts)
+    if method == "hinf_of":  # the redesign keeps the problem's route and LMI formulation
+        route = synthesis.get("route", "sdp")
+        if route != "riccati":
+            opts.update({k: synthesis[k] for k in ("formulation",) if k in synthesis})
+        new = requirement_driven_output_feedback(plant, loop, solver=solver, route=route, **opts)
     else:
         new = requirement_driven_state_feedback(
             plant, loop, vertices=vertices or None, objective="hinf" if method == "sf_hinf" else "h2",
