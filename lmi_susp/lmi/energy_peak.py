@@ -54,7 +54,7 @@ from ..errors import ProblemError
 from ..plant import GeneralizedPlant, Scaling, scale, solution_coordinates
 from .blocks import EPS, STRICT, holds, min_gain_constraints, sym
 from .channels import apply_scaling, check_vertices, gamma_estimate
-from .solve import solve
+from .solve import own_tolerances, solve
 from .status import FAILED, INACCURATE, OPTIMAL, SOLVED
 
 __all__ = ["split_outputs", "normalised_problem", "constrained_hinf_state_feedback", "peak_lmi",
@@ -162,7 +162,7 @@ def _passes(plants, rows, names, S: Scaling, gscale, solver, backoff, method) ->
     # the min-gain solve at Clarabel's tight defaults (1e-9), then at its own (1e-8) — at 1e-9 it
     # can stall "inaccurate" on the full car (cvxpy 1.9.4), and the largest-margin fallback then
     # returns a gain of 4e8 with a 4300 Hz loop pole — and only then the margin
-    loose = {"tol_gap_abs": 1e-8, "tol_gap_rel": 1e-8, "tol_feas": 1e-8} if solver == "clarabel" else None
+    loose = own_tolerances(solver)
     steps = [("min_gain", {})] + ([("min_gain", loose)] if loose else []) + [("margin", {})]
     for kind, settings in steps:
         t = cp.Variable()

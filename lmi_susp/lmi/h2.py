@@ -37,7 +37,7 @@ from ..check.riccati import lqr_riccati
 from .blocks import EPS, gain, holds, sym
 from .reuse import program
 from .size import check_dimensions
-from .solve import accept_strict, solve_path, tightening
+from .solve import accept_strict, own_tolerances, solve_path, tightening
 from .status import FAILED, INFEASIBLE, OPTIMAL, SOLVED
 
 
@@ -566,9 +566,8 @@ def _h2_backoff(Ps: GeneralizedPlant, level: float, solver: str) -> Design | Non
         mats = numeric()
         return mats is not None and holds(mats, strict=True)
 
-    # a margin, not an optimum, is wanted: Clarabel's own tolerances (1e-8), no tightening
-    loose = {"tol_gap_abs": 1e-8, "tol_gap_rel": 1e-8, "tol_feas": 1e-8} if solver == "clarabel" else {}
-    _, last, info = solve_path([("margin at the back-off level", prob, loose)], solver,
+    # a margin, not an optimum, is wanted: Clarabel's own tolerances, no tightening
+    _, last, info = solve_path([("margin at the back-off level", prob, own_tolerances(solver))], solver,
                                accept=accept_strict(strictly_feasible, {}))
     lmis = numeric()
     if last.status not in SOLVED or lmis is None or not holds(lmis, strict=True):

@@ -305,8 +305,9 @@ def fixed_level_state_feedback(P, *, solver: str = "clarabel", backoff: float = 
             "riccati_s": time.perf_counter() - t0, "backoff": backoff}
     c = 1.0 / hi  # w scaled so that the scaled optimum is 1
     Ps = type(Pn).from_matrices(Pn.A, c * Pn.B1, Pn.B2, Pn.C1, None, c * Pn.D11, Pn.D12)
-    cert = None
-    if size.seconds() > LARGE_LEVEL_S and (cert := riccati_certificate(Pn, gb)) is not None:
+    large = size.seconds() > LARGE_LEVEL_S
+    cert = riccati_certificate(Pn, gb) if large else None
+    if cert is not None:
         d = _large_level(Ps, Pn, S, gb, cert, backoff, solver, info)
         if d is not None:
             return d
@@ -316,7 +317,8 @@ def fixed_level_state_feedback(P, *, solver: str = "clarabel", backoff: float = 
     if r["K"] is not None and (r["strict"] or r["cond_X"] > 1e3):
         # second pass in coordinates where an X is the identity: the regularised Riccati
         # solution's X = γ_b P_ε⁻¹ where it exists (the first X otherwise, as the min-γ program)
-        cert = cert or riccati_certificate(Pn, gb)
+        if not large:  # computed above for a large program (also when it does not exist)
+            cert = riccati_certificate(Pn, gb)
         X2 = gb * np.linalg.inv(-cert[1]["P>0"]) if cert is not None else r["X"]
         T2, T2i = solution_coordinates(X2)
         r2 = _level_solve(Ps.transformed(T2, T2i), 1.0 + backoff, kinds, solver, "refined: ")

@@ -32,16 +32,17 @@ __all__ = ["ProgramSize", "program_size", "check_size", "check_dimensions", "mac
 
 @dataclass(frozen=True)
 class ProgramSize:
-    """Scalar variables, PSD cone orders and the memory estimate (bytes) of a cvxpy program."""
+    """Scalar variables, PSD cone orders and the order ``N`` of the KKT matrix (module
+    docstring) of a cvxpy program; its memory estimate in bytes."""
 
     variables: int
     psd: tuple
-    bytes: float
+    order: int
 
     @property
-    def order(self) -> int:
-        """``N``, the order of the KKT matrix (module docstring)."""
-        return int(round((self.bytes / 16.0) ** 0.5))
+    def bytes(self) -> float:
+        """The memory estimate ``16 N²`` (module docstring)."""
+        return 16.0 * self.order ** 2
 
     def seconds_per_iteration(self) -> float:
         """Estimated Clarabel time of one iteration on this project's machine (docstring)."""
@@ -87,7 +88,7 @@ def machine_memory() -> float:
 def _estimate(variables: int, psd) -> ProgramSize:
     psd = tuple(int(k) for k in psd)
     order = sum(k * (k + 1) // 2 for k in psd) + int(variables)  # N of the module docstring
-    return ProgramSize(variables=int(variables), psd=psd, bytes=16.0 * order ** 2)
+    return ProgramSize(variables=int(variables), psd=psd, order=order)
 
 
 def _guard(size: ProgramSize, limit: float | None, what: str) -> ProgramSize:

@@ -20,7 +20,7 @@ from ..design import SolverInfo
 from .size import check_size
 from .status import FAILED, INACCURATE, INFEASIBLE, OPTIMAL, UNBOUNDED
 
-__all__ = ["CLARABEL_SETTINGS", "SCS_SETTINGS", "solve", "solve_path", "tightening"]
+__all__ = ["CLARABEL_SETTINGS", "SCS_SETTINGS", "own_tolerances", "solve", "solve_path", "tightening"]
 
 #: Clarabel defaults: interior point with tight gap/feasibility tolerances.
 CLARABEL_SETTINGS = {"tol_gap_abs": 1e-9, "tol_gap_rel": 1e-9, "tol_feas": 1e-9,
@@ -133,6 +133,13 @@ def solve(prob: cp.Problem, solver: str = "clarabel", **settings) -> SolverInfo:
                   f"(compile {setup_s:.1f} s, solver {solve_s:.1f} s)")
     return SolverInfo(name=solver, status=status, setup_s=setup_s, solve_s=solve_s,
                       iterations=iters, attempts=[f"{solver}: {prob.status}"])
+
+
+def own_tolerances(solver: str) -> dict:
+    """Clarabel's own default gap / feasibility tolerances (1e-8), looser than
+    :data:`CLARABEL_SETTINGS` (1e-9): for solves that need a strictly feasible point, re-checked
+    in numpy, rather than an optimum; ``{}`` for other solvers."""
+    return {"tol_gap_abs": 1e-8, "tol_gap_rel": 1e-8, "tol_feas": 1e-8} if solver == "clarabel" else {}
 
 
 def tightening(solver: str) -> list[dict]:
