@@ -231,8 +231,10 @@ class SFHinfOpts(_Opts):
     #: robust designs over a parameter box only: one common Lyapunov matrix, or one per vertex
     lyapunov: Literal["common", "vertex"] = "common"
     #: sdp: gain and certificate from an SDP; riccati: from the game Riccati equation, no SDP
-    #: (nominal plant, no pole_region / gain_bound; :func:`lmi_susp.lmi.hinf.riccati_state_feedback`)
-    route: Literal["sdp", "riccati"] = "sdp"
+    #: (nominal plant, no pole_region / gain_bound; :func:`lmi_susp.lmi.hinf.riccati_state_feedback`);
+    #: auto: riccati where it applies and the SDP is estimated large, else sdp
+    #: (:func:`lmi_susp.lmi.hinf.hinf_state_feedback`)
+    route: Literal["auto", "sdp", "riccati"] = "auto"
 
 
 class H2Opts(_Opts):

@@ -75,7 +75,7 @@ def test_a_500_state_design_is_refused_before_any_work():
                                        D12=np.vstack([np.zeros((3, 3)), np.eye(3)]))
     t0 = time.perf_counter()
     with pytest.raises(ProblemError, match="126751 variables"):
-        hinf_state_feedback(P)
+        hinf_state_feedback(P, route="sdp")  # route auto would take the Riccati route
     assert time.perf_counter() - t0 < 5.0
     assert check_dimensions(60 * 61 // 2 + 181, [69, 60]).bytes < 2 ** 30  # 60 states fit
 

@@ -122,3 +122,40 @@ def test_registry_route_riccati_and_its_limits():
         synthesize(P, {"method": "sf_hinf", "route": "riccati", "gain_bound": 10.0})
     with pytest.raises(ValueError, match="route"):
         hinf_state_feedback(P, route="newton")
+
+
+def test_auto_route_takes_riccati_for_a_large_plain_plant():
+    """40 states (one SDP at the Riccati level estimated > LARGE_LEVEL_S): the default route is
+    the Riccati route; γ* is the Hamiltonian bisection's and the gain is certified."""
+    P = random_plant(40, 40)
+    d = synthesize(P, {"method": "sf_hinf"})
+    assert d.info["route"] == "riccati" and d.info["route_choice"].startswith("riccati: ")
+    check_certified(P, d)
+    assert d.gamma_opt == pytest.approx(hinf_sf_gamma(P), rel=1e-4)
+
+
+def test_auto_route_keeps_the_sdp_for_a_small_plant():
+    P = random_plant(10, 110)
+    d = hinf_state_feedback(P)
+    assert "route" not in d.info and d.info["route_choice"].startswith("sdp: ")
+    check_certified(P, d)
+
+
+def test_auto_route_falls_back_to_the_sdp_when_riccati_gives_no_certificate(monkeypatch):
+    """The wiring: a Riccati route without a certificate is listed first in the attempts and the
+    LMI at the Riccati level decides (here the large-program feasibility LMI)."""
+    import lmi_susp.lmi.hinf as hinf
+    from lmi_susp.design import Design, SolverInfo
+
+    def no_certificate(P, backoff, scaling):
+        return Design(method="sf_hinf", status="failed", message="none",
+                      solver=SolverInfo("scipy.solve_continuous_are", "failed",
+                                        attempts=["riccati certificate: no strict ε found"]))
+
+    monkeypatch.setattr(hinf, "riccati_state_feedback", no_certificate)
+    P = random_plant(40, 40)
+    d = hinf.hinf_state_feedback(P)
+    check_certified(P, d)
+    assert d.solver.attempts[0] == "route riccati: riccati certificate: no strict ε found"
+    assert d.info["backoff_objective"] == "feasibility"
+    assert d.info["route_choice"].endswith("the Riccati route failed, SDP")

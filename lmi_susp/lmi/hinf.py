@@ -39,6 +39,7 @@ import cvxpy as cp
 import numpy as np
 
 from ..design import Design, SolverInfo
+from ..errors import ProblemError
 from ..plant import (
     Scaling,
     scale,
@@ -116,7 +117,7 @@ def hinf_state_feedback(P, nu: int | None = None, *, ny: int | None = None, solv
                         backoff: float = 1e-3, scaling: str = "auto",
                         constraints: Callable | None = None,
                         backoff_objective: str = "min_gain",
-                        region: PoleRegion | None = None, route: str = "sdp") -> Design:
+                        region: PoleRegion | None = None, route: str = "auto") -> Design:
     """Minimum-γ state-feedback H∞ (L2-gain) synthesis, ``u = −K x``.
 
     Parameters
@@ -143,7 +144,16 @@ def hinf_state_feedback(P, nu: int | None = None, *, ny: int | None = None, solv
         every attempt is listed in ``Design.solver.attempts``.
     region : PoleRegion, optional
         Closed-loop poles in this LMI region (Chilali & Gahinet 1996), with the same ``X``.
-    route : "sdp" | "riccati"
+    route : "auto" | "sdp" | "riccati"
+        ``"auto"`` (default): ``"riccati"`` when that route applies (no ``constraints``, no
+        ``region``, ``D12`` of full column rank) and one SDP at the Riccati level is estimated
+        above :data:`LARGE_LEVEL_S` seconds (:func:`level_program_size`; about 38 states and
+        up with 3 w, 3 u, 6 z), ``"sdp"`` otherwise and whenever the Riccati route gives no
+        strict certificate (its attempt is listed first in ``Design.solver.attempts``); the
+        choice and the estimate are in ``info["route_choice"]``. Measured on the seeded
+        bench plants (benchmarks/bench_scale.py, docs/performance.md): at 40 / 60 states the
+        Riccati route takes 0.19 / 0.52 s CPU against 1.8 / 5.1 s for the SDP, with gains of
+        ‖K‖ 982 / 6.5 against 1.9·10³ / 7.5 and the same γ_b.
         ``"sdp"``: the gain and its certificate come from an SDP. Without ``constraints`` and
         ``region`` and with ``D12`` of full column rank, γ* is bracketed by the game Riccati
         equation (:func:`lmi_susp.lmi.hinf_riccati.riccati_bracket`) and ONE LMI is solved, at
@@ -189,8 +199,8 @@ def hinf_state_feedback(P, nu: int | None = None, *, ny: int | None = None, solv
     0.707
     """
     P = state_feedback_plant(P, nu, ny)
-    if route not in ("sdp", "riccati"):
-        raise ValueError(f"unknown route {route!r} (known: sdp, riccati)")
+    if route not in ("auto", "sdp", "riccati"):
+        raise ValueError(f"unknown route {route!r} (known: auto, sdp, riccati)")
     plain = (constraints is None and (region is None or region.empty)
              and np.linalg.matrix_rank(P.D12) == P.nu)
     if route == "riccati":
@@ -198,25 +208,78 @@ def hinf_state_feedback(P, nu: int | None = None, *, ny: int | None = None, solv
             raise ValueError("route 'riccati' needs D12 of full column rank and no pole region "
                              "or extra constraints (use route 'sdp')")
         return riccati_state_feedback(P, backoff=backoff, scaling=scaling)
-    tried = []
+    tried, choice = [], None
+    if route == "auto" and plain:
+        d, choice, tried = _auto_riccati(P, backoff, scaling)
+        if d is not None:
+            return d
     if plain:
         try:
             d = fixed_level_state_feedback(P, solver=solver, backoff=backoff, scaling=scaling,
                                            backoff_objective=backoff_objective)
         except ValueError as err:  # the game Riccati equation found no level: the LMI decides
-            tried = [f"riccati bracket: {err}"]
+            tried += [f"riccati bracket: {err}"]
         else:
             if d.ok:
-                return d
-            tried = [f"riccati level: {a}" for a in (d.solver.attempts if d.solver else [d.message])]
+                return _with_route(d, choice, tried)
+            tried += [f"riccati level: {a}" for a in (d.solver.attempts if d.solver else [d.message])]
     d = state_feedback_program([P], hinf=channel(P), region=region, solver=solver, backoff=backoff,
                                scaling=scaling, method="sf_hinf", constraints=constraints,
                                backoff_objective=backoff_objective)
     d.info.pop("vertices", None)
     d.info.pop("channels", None)
     d.info["gamma_opt_source"] = "lmi"
+    return _with_route(d, choice, tried)
+
+
+def level_program_size(P):
+    """The size of the LMI at the Riccati level (:func:`fixed_level_state_feedback`: ``X``, ``Y``,
+    the BRL and ``X ≻ 0``), without building it; raises
+    :class:`~lmi_susp.errors.ProblemError` when it cannot fit this machine."""
+    n = P.n
+    return check_dimensions(n * (n + 1) // 2 + P.nu * n + 1, [n + P.nw + P.nz, n],
+                            "state-feedback LMI program (route: riccati needs no SDP)")
+
+
+def _auto_riccati(P, backoff: float, scaling: str):
+    """``route: auto`` on a plain plant: ``(design, choice, tried)``. The Riccati route's design
+    when one SDP at the Riccati level is estimated above :data:`LARGE_LEVEL_S` (or cannot fit the
+    machine) and the route certifies; otherwise ``None``, the reason for the SDP in ``choice``
+    and the Riccati route's failed attempts in ``tried``.
+
+    Raises
+    ------
+    ProblemError
+        The SDP cannot fit this machine and the Riccati route failed too (both named)."""
+    too_large = None
+    try:
+        seconds = level_program_size(P).seconds()
+        est, large = f"{seconds:.3g} s", seconds > LARGE_LEVEL_S
+    except ProblemError as err:  # the SDP cannot fit: Riccati is the only route
+        too_large, est, large = err, "too large for this machine", True
+    if not large or backoff <= 0:
+        return None, f"sdp: one SDP at the Riccati level estimated {est}", []
+    choice = f"riccati: one SDP at the Riccati level estimated {est} > {LARGE_LEVEL_S:g} s"
+    try:
+        d = riccati_state_feedback(P, backoff=backoff, scaling=scaling)
+        tried = [f"route riccati: {a}" for a in d.solver.attempts]
+    except ValueError as err:  # the game Riccati equation found no level
+        d, tried = None, [f"route riccati: {err}"]
+    if d is not None and d.ok:
+        d.info["route_choice"] = choice
+        return d, choice, []
+    if too_large is not None:
+        raise ProblemError(too_large.field, f"{too_large.reason}; the Riccati route (no SDP) "
+                                            f"failed too ({tried[0][len('route riccati: '):]})")
+    return None, choice + "; the Riccati route failed, SDP", tried
+
+
+def _with_route(d: Design, choice, tried) -> Design:
+    """``d`` with the earlier attempts ``tried`` listed first and ``info["route_choice"]``."""
     if tried and d.solver is not None:
         d.solver.attempts = tried + d.solver.attempts
+    if choice is not None:
+        d.info["route_choice"] = choice
     return d
 
 
@@ -296,9 +359,7 @@ def fixed_level_state_feedback(P, *, solver: str = "clarabel", backoff: float = 
     """
     if backoff_objective not in ("min_gain", "margin"):
         raise ValueError(f"unknown backoff_objective {backoff_objective!r}")
-    n, m = P.n, P.nu
-    size = check_dimensions(n * (n + 1) // 2 + m * n + 1, [n + P.nw + P.nz, n],
-                            "state-feedback LMI program (route: riccati needs no SDP)")
+    size = level_program_size(P)
     t0 = time.perf_counter()
     Pn, S, lo, hi, gb = _bracket(P, scaling, backoff)
     info = {"gamma_opt_source": "riccati", "riccati_bracket": [lo / S.gz, hi / S.gz],
