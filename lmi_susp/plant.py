@@ -409,6 +409,10 @@ def ss_matrices(sys) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
             np.asarray(sys.C, float).reshape(p, n), np.asarray(sys.D, float).reshape(p, m))
 
 
+#: At most this many Gramian balancing passes (:func:`state_balancing`).
+GRAMIAN_PASSES = 3
+
+
 def state_balancing(A, B, C, method: str = "auto", max_cond: float = 1e6):
     """State similarity ``x = T x̃`` that balances ``(A, B, C)``; returns ``(T, T⁻¹, method_used)``.
 
@@ -416,21 +420,28 @@ def state_balancing(A, B, C, method: str = "auto", max_cond: float = 1e6):
     Gramians of ``(T⁻¹AT, T⁻¹B, CT)`` are equal and diagonal (Laub et al. 1987);
     ``"diagonal"``: LAPACK ``gebal`` diagonal similarity of ``[[A, B], [C, 0]]`` (no permutation);
     ``"auto"``: Gramian if cond(T) ≤ ``max_cond``, else diagonal; ``"none"``: identity.
+
+    The Gramians are regularised by 1e-10 of their largest eigenvalue, so one pass balances a
+    plant whose Gramians span at most ~1e10 (cond T ≲ 1e5); a plant given in worse coordinates
+    (the random-plant suite's badly scaled plants after a further similarity of cond 1e4:
+    Gramians spanning ~1e18, ``cond A`` 1e14–1e18) is balanced again, up to
+    :data:`GRAMIAN_PASSES` passes, while a pass still moves the coordinates (its ``cond T ≥ 10``;
+    each pass's ``cond T ≤ max_cond``). Without the second pass such a plant stayed unbalanced and
+    state-feedback H∞ / H2 designs failed on 3 / 2 of 5 such plants (tests/test_similarity_invariance.py).
     """
     n = A.shape[0]
     if method == "none" or n == 0:
         return np.eye(n), np.eye(n), "none"
     if method in ("auto", "gramian"):
-        try:
-            Lc = np.linalg.cholesky(_regularised_gramian(A, B))
-            Lo = np.linalg.cholesky(_regularised_gramian(A.T, C.T))
-            U, s, Vt = np.linalg.svd(Lo.T @ Lc)
-            T = Lc @ Vt.T @ np.diag(s ** -0.5)
-            Tinv = np.diag(s ** -0.5) @ U.T @ Lo.T
-            if np.all(np.isfinite(T)) and np.linalg.cond(T) <= max_cond:
-                return T, Tinv, "gramian"
-        except (np.linalg.LinAlgError, ValueError):
-            pass
+        T = _gramian_pass(A, B, C, max_cond)
+        if T is not None:
+            T, Tinv = T
+            for _ in range(GRAMIAN_PASSES - 1):
+                nxt = _gramian_pass(Tinv @ A @ T, Tinv @ B, C @ T, max_cond)
+                if nxt is None or np.linalg.cond(nxt[0]) < 10.0:
+                    break
+                T, Tinv = T @ nxt[0], nxt[1] @ Tinv
+            return T, Tinv, "gramian"
         if method == "gramian":
             raise ValueError("Gramian balancing is ill-conditioned for this plant; use 'diagonal'")
     k = max(B.shape[1], C.shape[0])
@@ -439,6 +450,22 @@ def state_balancing(A, B, C, method: str = "auto", max_cond: float = 1e6):
     _, (sc, _) = sla.matrix_balance(M, permute=False, separate=True)
     d = sc[:n]
     return np.diag(d), np.diag(1.0 / d), "diagonal"
+
+
+def _gramian_pass(A, B, C, max_cond: float):
+    """One square-root balancing pass ``(T, T⁻¹)`` (:func:`state_balancing`), ``None`` when it
+    fails or ``cond T > max_cond``."""
+    try:
+        Lc = np.linalg.cholesky(_regularised_gramian(A, B))
+        Lo = np.linalg.cholesky(_regularised_gramian(A.T, C.T))
+        U, s, Vt = np.linalg.svd(Lo.T @ Lc)
+        T = Lc @ Vt.T @ np.diag(s ** -0.5)
+        Tinv = np.diag(s ** -0.5) @ U.T @ Lo.T
+    except (np.linalg.LinAlgError, ValueError):
+        return None
+    if np.all(np.isfinite(T)) and np.linalg.cond(T) <= max_cond:
+        return T, Tinv
+    return None
 
 
 def solution_coordinates(X, floor: float = 1e-12):
