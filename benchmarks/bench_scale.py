@@ -21,9 +21,10 @@ the LQR cost or gain of the CARE, the H2 norm on each vertex. Not a test: nothin
 the table goes to docs/performance.md. A case is not run at larger sizes once one size took more
 than ``--max-cpu`` CPU seconds, timed out, or would by the ``(n_next/n)⁴`` extrapolation.
 
-State-feedback H∞ cases: ``sf_hinf`` is the default design (Riccati bracket of γ*, then one LMI
-at γ_b, :func:`lmi_susp.lmi.hinf.fixed_level_state_feedback`), ``sf_hinf_riccati`` the
-``route: riccati`` design (no SDP), ``sf_hinf_mingamma`` the min-γ LMI program the default used
+State-feedback H∞ cases: ``sf_hinf`` is the ``route: sdp`` design (Riccati bracket of γ*, then one
+LMI at γ_b, :func:`lmi_susp.lmi.hinf.fixed_level_state_feedback`; the default until session 20),
+``sf_hinf_auto`` the default ``route: auto`` (the Riccati route above about 38 states, the SDP
+below), ``sf_hinf_riccati`` the ``route: riccati`` design (no SDP), ``sf_hinf_mingamma`` the min-γ LMI program the default used
 before (:func:`lmi_susp.lmi.mixed.state_feedback_program`), ``riccati_sf`` the reference
 Hamiltonian bisection alone (:func:`lmi_susp.check.riccati.hinf_sf_gamma`, ``rtol = 1e-7``).
 ``sf_brl_*`` / ``sf_feas_*``: the single fixed-level BRL LMI in several formulations
@@ -47,7 +48,7 @@ import time
 
 import numpy as np
 
-CASES = ("sf_hinf", "sf_hinf_riccati", "sf_hinf_mingamma", "riccati_sf", "lqr_sdp", "lqr_riccati",
+CASES = ("sf_hinf", "sf_hinf_auto", "sf_hinf_riccati", "sf_hinf_mingamma", "riccati_sf", "lqr_sdp", "lqr_riccati",
          "hinf_of", "h2_sf", "sf_mixed", "h2_robust", "h2_pdlf", "sf_constrained", "sf_brl_bare",
          "sf_brl_x", "sf_brl_soc", "sf_brl_diag", "sf_feas_x", "sf_feas_x_ric", "sf_feas_soc",
          "sf_feas_diag", "sf_feas_xonly_diag")
@@ -248,9 +249,10 @@ def run_case(case: str, n: int) -> dict:
     t0, c0 = time.perf_counter(), time.process_time()
     d = None
     brl = None
-    if case in ("sf_hinf", "sf_hinf_riccati"):
+    if case in ("sf_hinf", "sf_hinf_auto", "sf_hinf_riccati"):
         from lmi_susp.lmi.hinf import hinf_state_feedback
-        d = hinf_state_feedback(P, route="riccati" if case == "sf_hinf_riccati" else "sdp")
+        d = hinf_state_feedback(P, route={"sf_hinf": "sdp", "sf_hinf_auto": "auto",
+                                          "sf_hinf_riccati": "riccati"}[case])
     elif case == "sf_hinf_mingamma":
         from lmi_susp.lmi.channels import channel
         from lmi_susp.lmi.mixed import state_feedback_program
