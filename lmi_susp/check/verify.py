@@ -195,12 +195,25 @@ def _check_riccati_gamma(plant: GeneralizedPlant, design: Design, out: dict) -> 
     return []
 
 
+#: Relative window around the CARE optimum within which :func:`verify` accepts the certified cost
+#: of a nominal LQR / H2 design (:func:`_check_riccati_h2`): below by more than ``RICCATI_COST_BELOW``
+#: contradicts the optimum, above by more than ``RICCATI_COST_ABOVE`` is not the optimum.
+RICCATI_COST_BELOW = 1e-6
+RICCATI_COST_ABOVE = 1e-5
+
+
 def _check_riccati_h2(plant: GeneralizedPlant, design: Design, out: dict) -> list[str]:
     """The certified cost of an LQR / H2 state-feedback design that claims the nominal optimum
     (``design.info["riccati_comparable"]``: the plant's own weights ``Q = C1ᵀC1``,
     ``R = D12ᵀD12``, ``N = C1ᵀD12``, no region) against the CARE optimum ``tr(B1ᵀ P B1)``
     (:func:`lmi_susp.check.riccati.lqr_riccati`, the stabilising solution): below it by more than
-    1e-6 relative is a contradiction, above it by more than 1e-5 is not the optimum."""
+    :data:`RICCATI_COST_BELOW` (1e-6) relative is a contradiction, above it by more than
+    :data:`RICCATI_COST_ABOVE` (1e-5) is not the optimum.
+
+    For a design certified from the Riccati solution itself (``info["route"] == "riccati"``,
+    :mod:`lmi_susp.lmi.h2_riccati`) this comparison only bounds the cost of its strictness
+    margin: the independent checks are then the numpy LMI re-evaluation, the closed-loop poles
+    and the closed-loop H2 norm of the gain (Lyapunov) against the certified cost."""
     from .riccati import lqr_riccati
 
     if not design.info.get("riccati_comparable") or design.objective is None:
@@ -216,9 +229,9 @@ def _check_riccati_h2(plant: GeneralizedPlant, design: Design, out: dict) -> lis
     opt = float(np.trace(plant.B1.T @ Pr @ plant.B1))
     rel = design.objective / max(opt, 1e-300) - 1
     out["riccati_cost"], out["cost_vs_riccati"] = opt, rel
-    if rel < -1e-6:
+    if rel < -RICCATI_COST_BELOW:
         return [f"certified cost {design.objective:.8g} is below the Riccati optimum {opt:.8g}"]
-    if rel > 1e-5:
+    if rel > RICCATI_COST_ABOVE:
         return [f"certified cost differs from the Riccati optimum {opt:.8g} by {rel:.1e}"]
     return []
 

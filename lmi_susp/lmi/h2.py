@@ -22,6 +22,10 @@ P's maximiser unchanged up to that scalar).
 (``D11 = 0``); ``F = YX⁻¹``, returned as ``K = −F``; ``trace Z`` bounds ``‖T_zw‖₂²``, i.e. for
 unit-intensity white noise w, ``E[zᵀz]``. The optimum equals LQR with ``Q = C1ᵀC1``,
 ``R = D12ᵀD12``, ``N = C1ᵀD12``.
+
+Where the SDP gives no verified design on the nominal problem, :func:`lqr_state_feedback` and
+:func:`h2_state_feedback` return the Riccati certificate of :mod:`lmi_susp.lmi.h2_riccati`
+instead (``info["route"] = "riccati"``).
 """
 
 from __future__ import annotations
@@ -35,6 +39,7 @@ from ..plant import (GeneralizedPlant, scale, solution_coordinates, state_balanc
 from ..check.norms import h2_norm
 from ..check.riccati import lqr_riccati
 from .blocks import EPS, gain, holds, sym
+from .h2_riccati import h2_riccati_certificate, lqr_riccati_certificate, riccati_fallback
 from .reuse import program
 from .size import check_dimensions
 from .solve import accept_strict, own_tolerances, solve_path, tightening
@@ -386,14 +391,20 @@ def lqr_sdp(A, B=None, Q=None, R=None, N=None, *, solver: str = "clarabel", W=No
     # (:func:`~lmi_susp.lmi.solve.tightening`).
     T1 = best_T
     infos.append(best.solver)
+    d2 = None
     for floor in (1e-6, 1e-9):
         T2 = T1 @ _precondition(T1.T @ best.info["P"] @ T1, floor)
-        d2 = LQRProblem(A, B, T=T2).solve(Q, R, N, solver=solver, W=W, path=tightening(solver))
+        try:
+            d2 = LQRProblem(A, B, T=T2).solve(Q, R, N, solver=solver, W=W, path=tightening(solver))
+        except np.linalg.LinAlgError as err:  # the gain's R block singular in these coordinates
+            attempts.append(f"refined (floor {floor:g}): {err}")
+            continue
         infos.append(d2.solver)
         attempts += [f"refined (floor {floor:g}) {a}" for a in d2.solver.attempts]
         if d2.status == OPTIMAL:
             break
-    out = d2 if d2.status == OPTIMAL or best.status != OPTIMAL and d2.K is not None else best
+    refined = d2 is not None and (d2.status == OPTIMAL or best.status != OPTIMAL and d2.K is not None)
+    out = d2 if refined else best
     out.solver = SolverInfo.merged(infos, out.solver.status, attempts)
     return out
 
@@ -417,7 +428,12 @@ def h2_state_feedback(P, nu: int | None = None, *, ny: int | None = None, solver
     """Minimum-H2 state feedback by LMIs (covariance form), ``u = −Kx``.
 
     ``Design.objective`` is the certified bound on ``‖T_zw‖₂²`` (``= E[zᵀz]`` for unit white w).
-    Requires ``D11 = 0`` (otherwise the H2 norm is infinite).
+    Requires ``D11 = 0`` (otherwise the H2 norm is infinite). When the SDP's design does not pass
+    :func:`lmi_susp.check.verify.verify` (cheap control on lightly damped or unstable plants:
+    Clarabel inaccurate, or "optimal" off the optimum), the design is the Riccati certificate of
+    :func:`lmi_susp.lmi.h2_riccati.h2_riccati_certificate` — the CARE gain with a strict point of
+    the dual Lyapunov inequality — with ``info["route"] = "riccati"`` and
+    ``info["certificate"]`` naming the SDP's failure.
 
     Parameters
     ----------
@@ -494,12 +510,14 @@ def h2_state_feedback(P, nu: int | None = None, *, ny: int | None = None, solver
                                               d.solver.attempts + db.solver.attempts)
                 db.info["h2_backoff"] = H2_BACKOFF
                 d = db
-    d.info.pop("X")
-    d.controller = S.unscale_state_gain(d.K)
-    d.objective = d.objective * gw ** 2 / S.gz ** 2
+    if d.K is not None:
+        d.info.pop("X")
+        d.controller = S.unscale_state_gain(d.K)
+        d.objective = d.objective * gw ** 2 / S.gz ** 2
+        d.info.update(scaling=S.method, h2_bound=float(np.sqrt(d.objective)))
     # the nominal optimum: verify() compares the certified cost with the CARE optimum
-    d.info.update(scaling=S.method, h2_bound=float(np.sqrt(d.objective)), riccati_comparable=True)
-    return d
+    d.info["riccati_comparable"] = True
+    return riccati_fallback(P, d, lambda: h2_riccati_certificate(P))
 
 
 def lqr_weights_reg(P: GeneralizedPlant):
@@ -583,6 +601,10 @@ def lqr_state_feedback(P, nu: int | None = None, *, ny: int | None = None, solve
     """LQR-as-SDP for a generalized plant: the cost ``∫ zᵀz`` it encodes (``Q = C1ᵀC1``,
     ``R = D12ᵀD12``, ``N = C1ᵀD12``), ``u = −Kx``; ``objective = tr(B1ᵀ P B1)`` = E[zᵀz] for
     unit white noise w (= the closed-loop ‖T_zw‖₂²). Accepts a ``control.StateSpace`` + ``nu``.
+    When the SDP's design does not pass :func:`lmi_susp.check.verify.verify`, the design is the
+    Riccati certificate of :func:`lmi_susp.lmi.h2_riccati.lqr_riccati_certificate` (the CARE
+    gain and a strictly feasible ``P`` of ``L(P) ⪰ 0`` just below the CARE solution;
+    ``info["route"] = "riccati"``, ``info["certificate"]`` naming the SDP's failure).
 
     Parameters
     ----------
@@ -624,7 +646,8 @@ def lqr_state_feedback(P, nu: int | None = None, *, ny: int | None = None, solve
     if np.linalg.matrix_rank(R) < R.shape[0]:
         return Design(method="lqr", status=INFEASIBLE,
                       message="LQR needs R = D12ᵀD12 positive definite (every control penalised)")
-    d = lqr_sdp(P.A, P.B2, Q, R, N, solver=solver, W=P.B1 @ P.B1.T, scaling=scaling)
+    W = P.B1 @ P.B1.T
+    d = lqr_sdp(P.A, P.B2, Q, R, N, solver=solver, W=W, scaling=scaling)
     d.method = "lqr"
     d.info["riccati_comparable"] = True  # the plant's own weights: verify() compares with CARE
-    return d
+    return riccati_fallback(P, d, lambda: lqr_riccati_certificate(P.A, P.B2, Q, R, N, W))

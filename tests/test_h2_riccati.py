@@ -1,0 +1,117 @@
+"""Riccati certificate of LQR / H2 state feedback (lmi_susp/lmi/h2_riccati.py): cheap-control
+plants of the seeded random-plant suite (benchmarks/random_plants.py, D12 scaled by 1e-4) on
+which the SDP gives no verified design, checked against scipy's CARE solved here and against
+the closed-loop cost of the returned gain by a balanced Lyapunov equation; an SDP-solvable
+plant keeps the SDP design."""
+
+import importlib.util
+from pathlib import Path
+
+import numpy as np
+import pytest
+import scipy.linalg
+
+from lmi_susp.check.verify import verify
+from lmi_susp.lmi.h2 import h2_state_feedback, lqr_state_feedback
+from lmi_susp.lmi.h2_riccati import lqr_riccati_certificate
+
+_PATH = Path(__file__).resolve().parents[1] / "benchmarks" / "random_plants.py"
+
+
+def _suite():
+    spec = importlib.util.spec_from_file_location("random_plants", _PATH)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def _care_cost(P):
+    """``tr(B1ᵀ X B1)`` with X the stabilising solution of the CARE of ``Q = C1ᵀC1``,
+    ``R = D12ᵀD12``, ``N = C1ᵀD12`` (scipy, in plant coordinates)."""
+    X = scipy.linalg.solve_continuous_are(P.A, P.B2, P.C1.T @ P.C1, P.D12.T @ P.D12,
+                                          s=P.C1.T @ P.D12)
+    return float(np.trace(P.B1.T @ X @ P.B1))
+
+
+# plant: 1 lightly damped (n = 13), SDP NumericalError; 40 unstable (n = 5), SDP "optimal" with
+# a cost 7 % below the CARE optimum; 38 badly scaled (n = 7), the SDP's refined pass raised
+# LinAlgError (singular R block) — before this certificate all three exited 1 unjustified
+@pytest.mark.parametrize("i", [1, 40, 38])
+def test_cheap_control_lqr_takes_the_riccati_certificate(i):
+    """The design is the Riccati certificate (the SDP's failure named), passes verify, its
+    certified lower bound lies within 1e-6 below the CARE optimum and below the gain's own
+    closed-loop cost, which is the CARE optimum within 1e-6 (the accuracy of the Lyapunov
+    re-check on these loops: see the H2 test)."""
+    mod = _suite()
+    P, _ = mod.random_plant(i, 1e-4)
+    opt = _care_cost(P)
+    d = lqr_state_feedback(P)
+    assert d.ok and d.info["route"] == "riccati"
+    assert d.info["certificate"].startswith("riccati (SDP failed: ")
+    v = verify(P, d)
+    assert v["passed"], v.get("reason")
+    assert -1e-6 < d.objective / opt - 1 < 1e-7
+    stable, cost = mod._h2_cost(P, d.K)
+    assert stable and abs(cost / opt - 1) < 1e-6
+    assert d.objective <= cost * (1 + 1e-6)
+    assert any(a.startswith("riccati certificate: ") for a in d.solver.attempts)
+
+
+# plant: 1 (n = 13) SDP inaccurate; 5 (n = 12) SDP "optimal" 1.1e-4 above the optimum;
+# 77 (n = 11) SDP inaccurate
+@pytest.mark.parametrize("i", [1, 5, 77])
+def test_cheap_control_h2_takes_the_riccati_certificate(i):
+    """H2: the certified upper bound ``tr(B1ᵀPB1)`` of the dual Lyapunov inequality is at least
+    the gain's closed-loop cost (balanced Lyapunov) up to that re-check's accuracy, and within
+    1e-6 of the CARE optimum; verify passes. On plant 77, four Lyapunov evaluations of the same
+    loop (observability / controllability form, raw / balanced / Gramian coordinates) differ by
+    up to 9e-7 relative, so 1e-6 is the resolution of the comparison."""
+    mod = _suite()
+    P, _ = mod.random_plant(i, 1e-4)
+    opt = _care_cost(P)
+    d = h2_state_feedback(P)
+    assert d.ok and d.info["route"] == "riccati"
+    v = verify(P, d)
+    assert v["passed"], v.get("reason")
+    assert abs(d.objective / opt - 1) < 1e-6
+    stable, cost = mod._h2_cost(P, d.K)
+    assert stable and cost <= d.objective * (1 + 1e-6)
+    assert abs(d.info["h2_bound"] ** 2 / d.objective - 1) < 1e-12
+
+
+@pytest.mark.parametrize("design", [lqr_state_feedback, h2_state_feedback])
+def test_sdp_solvable_plant_keeps_the_sdp_design(design):
+    """Suite plant 5 without cheap control: the SDP's design passes verify and is returned
+    (no Riccati route, no certificate attempt), at the CARE optimum within 1e-5."""
+    mod = _suite()
+    P, _ = mod.random_plant(5)
+    d = design(P)
+    assert d.ok and "route" not in d.info and "certificate" not in d.info
+    assert not any(a.startswith("riccati certificate") for a in d.solver.attempts)
+    assert verify(P, d)["passed"]
+    assert abs(d.objective / _care_cost(P) - 1) < 1e-5
+
+
+def test_no_certificate_without_a_stabilising_riccati_solution():
+    """``ẋ = x`` with no control authority (B = 0): the CARE has no stabilising solution, so
+    there is no certificate, and the reason says so."""
+    c, msg = lqr_riccati_certificate(np.eye(1), np.zeros((1, 1)), np.eye(1), np.eye(1),
+                                     np.zeros((1, 1)), np.eye(1))
+    assert c is None and msg.startswith("CARE")
+
+
+def test_lqr_certificate_is_a_strict_point_below_the_maximal_solution():
+    """Plant 1 (cheap control): the certificate's P is below the CARE solution (P* − P ⪰ 0 up
+    to the CARE's own accuracy, relative to ‖P*‖) and its cost gap is the margin's, of the
+    order DELTA = 1e-7; the stored LMI's largest eigenvalue is negative."""
+    mod = _suite()
+    P, _ = mod.random_plant(1, 1e-4)
+    Q, R, N = P.C1.T @ P.C1, P.D12.T @ P.D12, P.C1.T @ P.D12
+    W = P.B1 @ P.B1.T
+    c, msg = lqr_riccati_certificate(P.A, P.B2, Q, R, N, W)
+    assert c is not None, msg
+    X = scipy.linalg.solve_continuous_are(P.A, P.B2, Q, R, s=N)
+    gap = np.linalg.eigvalsh(0.5 * ((X - c["P"]) + (X - c["P"]).T))
+    assert gap.min() > -1e-9 * np.abs(X).max()
+    assert 1e-9 < 1 - c["objective"] / np.trace(W @ X) < 1e-6
+    assert np.linalg.eigvalsh(c["lmis"]["lqr_lmi"]).max() < 0
