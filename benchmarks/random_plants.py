@@ -32,7 +32,9 @@ For ``lqr`` / ``h2_sf`` the reference is the stabilising CARE solution ``P`` (sc
 cost ``tr(B1ᵀ L B1)`` with ``A_Kᵀ L + L A_K + C_Kᵀ C_K = 0``), and it is a false pass when
 unstable or its cost exceeds the CARE optimum by more than 1e-5 relative (the tolerance within
 which ``verify`` accepts the certified cost as the closed-loop H2 norm² and as the optimum). ``gamma_rel_gap`` is
-then the relative gap of the certified cost to the CARE optimum.
+then the relative gap of the re-checked cost to the CARE optimum, ``objective_rel_gap`` that of
+the certified cost; ``route`` is ``riccati`` where the design is the Riccati certificate of
+:mod:`lmi_susp.lmi.h2_riccati` (the SDP's design having failed ``verify``).
 
 It also reports the worst relative gap between the LMI γ* (or cost) and the Riccati value.
 """
@@ -127,7 +129,7 @@ def classify_h2(i: int, method: str, d12_scale: float = 1.0) -> dict:
         row.update(status="refused", message=str(err), seconds=time.perf_counter() - t0)
         d = None
     if d is not None:
-        row.update(status=d.status, seconds=time.perf_counter() - t0)
+        row.update(status=d.status, seconds=time.perf_counter() - t0, route=d.info.get("route", "sdp"))
     passed = False
     if d is not None and d.ok:
         passed = bool(verify(P, d).get("passed"))
@@ -139,6 +141,9 @@ def classify_h2(i: int, method: str, d12_scale: float = 1.0) -> dict:
             return row
         if ref:
             row["gamma_rel_gap"] = (cost - ref) / ref
+            row["objective_rel_gap"] = (d.objective - ref) / ref
+        if row["route"] == "riccati":
+            row["certificate_cond_T"] = d.info["certificate_cond_T"]
     row["class"] = _verdict(passed, row["riccati_cost"])
     return row
 
@@ -186,11 +191,17 @@ def classify(i: int, method: str = "sf_hinf", d12_scale: float = 1.0) -> dict:
 
 
 def summary(rows) -> dict:
+    """Counts per class, the largest ``|gamma_rel_gap|`` of the exit-0 designs, the summed
+    design time [s] and (LQR / H2) how many designs took the Riccati certificate
+    (:mod:`lmi_susp.lmi.h2_riccati`)."""
     out = {k: sum(r["class"] == k for r in rows)
            for k in ("exit0", "honest_exit1", "unjustified_exit1", "false_pass")}
-    gaps = [abs(r["gamma_rel_gap"]) for r in rows if r.get("gamma_rel_gap") is not None]
+    gaps = [abs(r["gamma_rel_gap"]) for r in rows
+            if r["class"] == "exit0" and r.get("gamma_rel_gap") is not None]
     out["plants"] = len(rows)
     out["max_abs_gamma_rel_gap"] = max(gaps) if gaps else None
+    out["seconds"] = sum(r.get("seconds", 0.0) for r in rows)
+    out["route_riccati"] = sum(r.get("route") == "riccati" for r in rows)
     return out
 
 

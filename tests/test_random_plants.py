@@ -30,13 +30,16 @@ def test_random_plants_no_false_pass_and_no_unjustified_failure(method):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("method", ["lqr", "h2_sf"])
-def test_cheap_control_random_plants_no_false_pass(method):
+def test_cheap_control_random_plants_no_false_pass_and_no_unjustified_failure(method):
     """D12 scaled by 1e-4 (control weight 1e-8): no design may pass that the CARE optimum and
-    the balanced Lyapunov re-check contradict. (Not every plant is solved: see
-    docs/performance.md for the counts.)"""
+    the balanced Lyapunov re-check contradict, and every plant whose CARE has a stabilising
+    solution is solved — 22 of them (LQR and H2 each, session 20) by the Riccati certificate
+    (lmi/h2_riccati.py) after the SDP's design failed verify."""
     mod = _suite()
     rows = [mod.classify(i, method, 1e-4) for i in range(112)]
-    assert mod.summary(rows)["false_pass"] == 0, [r for r in rows if r["class"] == "false_pass"]
+    s = mod.summary(rows)
+    assert s["false_pass"] == 0, [r for r in rows if r["class"] == "false_pass"]
+    assert s["unjustified_exit1"] == 0, [r["i"] for r in rows if r["class"] == "unjustified_exit1"]
 
 
 def test_random_plant_generator_is_seeded_and_covers_the_categories():
