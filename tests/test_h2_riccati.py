@@ -115,3 +115,22 @@ def test_lqr_certificate_is_a_strict_point_below_the_maximal_solution():
     assert gap.min() > -1e-9 * np.abs(X).max()
     assert 1e-9 < 1 - c["objective"] / np.trace(W @ X) < 1e-6
     assert np.linalg.eigvalsh(c["lmis"]["lqr_lmi"]).max() < 0
+
+
+def test_full_car_lqr_certificate_with_uncontrollable_road_states():
+    """problems/full_car_lqr.yaml (30 states, 14 controllable: the road and wheelbase-delay
+    states are not): the Riccati certificate alone (the SDP solves this plant, so the design
+    does not use it) needs a margin cost above 1e-7 (ε at 3× its first value) and certifies a
+    lower bound within 1e-6 below the CARE optimum (scipy, plant coordinates) with the stored
+    LMI negative definite."""
+    from lmi_susp.cases import case_module
+    from lmi_susp.problem import load_problem
+
+    path = Path(__file__).resolve().parents[1] / "problems" / "full_car_lqr.yaml"
+    pr = load_problem(path)
+    P = case_module(pr.model_type).build(pr).plant
+    Q, R, N = P.C1.T @ P.C1, P.D12.T @ P.D12, P.C1.T @ P.D12
+    c, msg = lqr_riccati_certificate(P.A, P.B2, Q, R, N, P.B1 @ P.B1.T)
+    assert c is not None, msg
+    assert -1e-6 < c["objective"] / _care_cost(P) - 1 < 0
+    assert np.linalg.eigvalsh(c["lmis"]["lqr_lmi"]).max() < 0

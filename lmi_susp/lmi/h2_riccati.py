@@ -54,7 +54,8 @@ the 23 cheap-control suite plants where the H2 SDP failed its largest relative m
 eight ε (margin cost ≤ 1e-7) was 1.5e-13, below the 1e-9 that :func:`holds` asks for.
 
 **ε and acceptance**: ``ε`` from the first-order value at which the margin costs ``δ = 1e-7``
-of ``J*`` down by factors √10 (eight values); a candidate is accepted when the numpy-evaluated
+of ``J*`` down by factors √10 (eight values), then 3 and 6 times that value (:data:`EPS_FACTORS`:
+the full car's LQR, 14 controllable of 30 states, needs 3×); a candidate is accepted when the numpy-evaluated
 LMI holds strictly by :func:`lmi_susp.lmi.blocks.holds` (``< −1e-9·max(1, ‖M‖)``) *and* by more
 than a floating-point bound of its own evaluation error, ``γ_{n+m+3}‖|Â|ᵀ|P̂| + |P̂||Â| + …‖₂ +
 (n+m)u‖M‖₂`` (entrywise product bounds ``|fl(AB) − AB| ≤ γ_n|A||B|``, Higham 2002, §3.5), and
@@ -88,8 +89,9 @@ __all__ = ["lqr_riccati_certificate", "h2_riccati_certificate", "riccati_fallbac
 DELTA = 1e-7
 #: Floor of the Gramian's eigenvalues (relative to the largest) in the certificate coordinates.
 FLOOR = 1e-12
-#: ε values tried: the first-order value for :data:`DELTA`, then down by √10 each.
-N_EPS = 8
+#: ε tried, as multiples of the first-order value for :data:`DELTA`: down by √10 (a smaller cost,
+#: a smaller margin), then 3× and 6× (margin costs up to 6e-7 of J*, inside verify's 1e-6 window).
+EPS_FACTORS = tuple(10 ** (-j / 2) for j in range(8)) + (3.0, 6.0)
 
 _U = np.finfo(float).eps
 
@@ -193,8 +195,8 @@ def lqr_riccati_certificate(A, B, Q, R, N, W) -> tuple[dict | None, str]:
     D1 = sym(sla.solve_continuous_lyapunov(Acl.T, -np.eye(n)))
     eps0 = DELTA * J / max(float(np.trace(Wh @ D1)), 1e-300)
     best = None
-    for j in range(N_EPS):
-        eps = eps0 * 10 ** (-j / 2)
+    for f in EPS_FACTORS:
+        eps = eps0 * f
         cands = []
         try:
             cands.append(("CARE with Q − εI", sym(sla.solve_continuous_are(Ah, Bh, Qh - eps * np.eye(n),
@@ -273,8 +275,8 @@ def h2_riccati_certificate(P) -> tuple[dict | None, str]:
     D1 = sym(sla.solve_continuous_lyapunov(Ah.T, -np.eye(n)))
     eps0 = DELTA * J / max(float(np.trace(Bh.T @ D1 @ Bh)), 1e-300)
     best = None
-    for j in range(N_EPS):
-        eps = eps0 * 10 ** (-j / 2)
+    for f in EPS_FACTORS:
+        eps = eps0 * f
         Pc = Pcl + eps * D1
         M = Ah.T @ Pc + Pc @ Ah + Ch.T @ Ch
         aP = np.abs(Pc)
