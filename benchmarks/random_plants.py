@@ -122,14 +122,16 @@ def classify_h2(i: int, method: str, d12_scale: float = 1.0) -> dict:
             row["riccati_cost"] = float(np.trace(P.B1.T @ Pr @ P.B1))
         except (ValueError, np.linalg.LinAlgError):
             pass
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     try:
         d = (lqr_state_feedback if method == "lqr" else h2_state_feedback)(P)
     except ValueError as err:  # D11 ≠ 0 for H2: refused, no controller
-        row.update(status="refused", message=str(err), seconds=time.perf_counter() - t0)
+        row.update(status="refused", message=str(err), seconds=time.perf_counter() - t0,
+                   cpu_seconds=time.process_time() - c0)
         d = None
     if d is not None:
-        row.update(status=d.status, seconds=time.perf_counter() - t0, route=d.info.get("route", "sdp"))
+        row.update(status=d.status, seconds=time.perf_counter() - t0, cpu_seconds=time.process_time() - c0,
+                   route=d.info.get("route", "sdp"))
     passed = False
     if d is not None and d.ok:
         passed = bool(verify(P, d).get("passed"))
@@ -192,7 +194,8 @@ def classify(i: int, method: str = "sf_hinf", d12_scale: float = 1.0) -> dict:
 
 def summary(rows) -> dict:
     """Counts per class, the largest ``|gamma_rel_gap|`` of the exit-0 designs, the summed
-    design time [s] and (LQR / H2) how many designs took the Riccati certificate
+    design time [s] (wall; ``cpu_seconds``: process CPU time, recorded for LQR / H2) and
+    (LQR / H2) how many designs took the Riccati certificate
     (:mod:`lmi_susp.lmi.h2_riccati`)."""
     out = {k: sum(r["class"] == k for r in rows)
            for k in ("exit0", "honest_exit1", "unjustified_exit1", "false_pass")}
@@ -201,6 +204,7 @@ def summary(rows) -> dict:
     out["plants"] = len(rows)
     out["max_abs_gamma_rel_gap"] = max(gaps) if gaps else None
     out["seconds"] = sum(r.get("seconds", 0.0) for r in rows)
+    out["cpu_seconds"] = sum(r.get("cpu_seconds", 0.0) for r in rows)
     out["route_riccati"] = sum(r.get("route") == "riccati" for r in rows)
     return out
 
