@@ -34,8 +34,9 @@ power-of-two balancing of ``(A, B)``, ``V diag(g) Vᵀ`` the Gramian in those co
 ``g`` floored at 1e-12·max g), inputs ``û = R^{1/2}u`` (``R̂ = I``) and ``k = ‖R^{1/2}K*T_dV
 diag(√g)‖₂`` so that ``‖K̂*‖ = 1``: then ``‖L̂‖ ≈ 2``, ``λ_min(L̂) ≈ ε/2``, and the margin costs
 ``ε·n·k² ≤ ε·n·J*`` (``k²`` is at most the control share of the cost when ``N = 0``). ``P̂*`` is
-re-solved by scipy in these coordinates (its residual there is ~1e-13 of ``‖L̂‖``; the
-transformed plant-coordinate solution left residuals up to 1e-7 on four suite plants).
+re-solved by scipy in these coordinates: on four of the 22 cheap-control suite plants the LQR
+SDP failed on (9, 20, 77, 100) the transformed plant-coordinate solution left Riccati residuals
+of 8e-8 … 2e-6 there (``‖L̂‖ ≈ 2``), the re-solved one 3e-13 … 3e-12.
 
 **H2** (the observability-Gramian form of the H2 norm, Zhou, Doyle & Glover 1996, ch. 4): for
 the fixed gain ``K*``, ``A_cl`` Hurwitz and
