@@ -25,8 +25,8 @@ every stabilising gain from below, ``tr(WP) ≤ tr(WP*) = J*`` (completion of sq
 
 - ``P_c = P* − εΔ₁`` gives exactly ``Ric(P_c) = εI − ε²Δ₁BR⁻¹BᵀΔ₁`` (strict for small ε);
 - ``P_c = P_ε``, the stabilising solution of the CARE with ``Q − εI``, gives ``Ric(P_ε) = εI``
-  with no quadratic term, and ``P* − P_ε = εΔ₁ + O(ε²)`` (tried first at each ε; it need not
-  exist, the first candidate is tried next).
+  with no quadratic term, and ``P* − P_ε = εΔ₁ + O(ε²)``. It need not exist; at each ε it is
+  tried first, then ``P* − εΔ₁``.
 
 The margin costs ``tr(WΔ₁) = tr(G_c)`` per unit ε, ``A_clG_c + G_cA_clᵀ + W = 0``. Both are
 stated in *Gramian coordinates* ``x = T x̂``, ``T = T_d V diag(√g)/k`` (``T_d`` the exact
@@ -55,17 +55,18 @@ the 23 cheap-control suite plants where the H2 SDP failed its largest relative m
 eight ε (margin cost ≤ 1e-7) was 1.5e-13, below the 1e-9 that :func:`holds` asks for.
 
 **ε and acceptance**: ``ε`` from the first-order value at which the margin costs ``δ = 1e-7``
-of ``J*`` down by factors √10 (eight values), then 3 and 6 times that value (:data:`EPS_FACTORS`:
-the full car's LQR, 14 controllable of 30 states, needs 3×); a candidate is accepted when the numpy-evaluated
-LMI holds strictly by :func:`lmi_susp.lmi.blocks.holds` (``< −1e-9·max(1, ‖M‖)``) *and* by more
-than a floating-point bound of its own evaluation error, ``γ_{n+m+3}‖|Â|ᵀ|P̂| + |P̂||Â| + …‖₂ +
-(n+m)u‖M‖₂`` (entrywise product bounds ``|fl(AB) − AB| ≤ γ_n|A||B|``, Higham 2002, §3.5), and
+of ``J*`` down by factors √10 (eight values), then 3 and 6 times that value
+(:data:`EPS_FACTORS`; the full car's LQR, 14 controllable of 30 states, needs 3×). A candidate
+is accepted when the numpy-evaluated LMI holds strictly by :func:`lmi_susp.lmi.blocks.holds`
+(``< −1e-9·max(1, ‖M‖)``) *and* by more than a floating-point bound of its own evaluation
+error, ``γ_k‖|Â|ᵀ|P̂| + |P̂||Â| + …‖₂ + p·u·‖M‖₂`` (:func:`_strict`; entrywise product bounds
+``|fl(AB) − AB| ≤ γ_n|A||B|``, Higham 2002, §3.5), and
 when its cost bound lies within the window in which ``verify`` accepts a nominal optimum
 (:data:`lmi_susp.check.verify.RICCATI_COST_BELOW` / ``RICCATI_COST_ABOVE`` of the CARE cost).
 The LMIs are stored (⪯ 0) in the Gramian coordinates; ``info["certificate_cond_T"]`` is the
 condition number ``κ ≤ 1e6`` of the non-diagonal factor of ``T``. The certificate is exact for
 the plant data *in those coordinates*, which equal the plant's up to the rounding of the
-similarity (relative ~``κ·u``, up to ~1e-10) — the closed-loop poles and the Lyapunov cost of
+similarity (relative ~``κ·u`` ≲ 2e-10) — the closed-loop poles and the Lyapunov cost of
 ``K*`` that ``verify`` recomputes in plant coordinates are the independent checks of the gain.
 """
 
@@ -200,8 +201,8 @@ def lqr_riccati_certificate(A, B, Q, R, N, W) -> tuple[dict | None, str]:
         eps = eps0 * f
         cands = []
         try:
-            cands.append(("CARE with Q − εI", sym(sla.solve_continuous_are(Ah, Bh, Qh - eps * np.eye(n),
-                                                                          Im, s=Nh))))
+            Pe = sla.solve_continuous_are(Ah, Bh, Qh - eps * np.eye(n), Im, s=Nh)
+            cands.append(("CARE with Q − εI", sym(Pe)))
         except (ValueError, np.linalg.LinAlgError):
             pass
         cands.append(("P* − εΔ₁", Ph - eps * D1))
@@ -215,8 +216,8 @@ def lqr_riccati_certificate(A, B, Q, R, N, W) -> tuple[dict | None, str]:
             cost = float(np.trace(Wh @ Pc))
             best = (eps, top, cost)
             if ok and _window(cost, J):
-                return ({"K": K, "P": sym(Ti.T @ Pc @ Ti), "objective": cost, "lmis": {"lqr_lmi": M},
-                         "eps": eps, "margin": -top, "cond_T": kappa,
+                return ({"K": K, "P": sym(Ti.T @ Pc @ Ti), "objective": cost,
+                         "lmis": {"lqr_lmi": M}, "eps": eps, "margin": -top, "cond_T": kappa,
                          "candidate": name},
                         f"riccati certificate: {name}, ε = {eps:.2g}, margin {-top:.2g}, "
                         f"cost {cost / J - 1:+.1e} from CARE")
@@ -329,7 +330,7 @@ def riccati_fallback(plant, d: Design, certify) -> Design:
     if d.method == "h2_sf":
         info["h2_bound"] = float(np.sqrt(c["objective"]))
     # named after the certificate (its status is the certificate's), times summed with the SDP's
-    rec = SolverInfo.merged([SolverInfo("riccati certificate (scipy CARE)", OPTIMAL, solve_s=elapsed), sdp],
-                            OPTIMAL, attempts)
+    cert = SolverInfo("riccati certificate (scipy CARE)", OPTIMAL, solve_s=elapsed)
+    rec = SolverInfo.merged([cert, sdp], OPTIMAL, attempts)
     return Design(method=d.method, status=OPTIMAL, controller=c["K"], objective=c["objective"],
                   solver=rec, lmis=c["lmis"], info=info)
