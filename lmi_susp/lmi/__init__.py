@@ -10,6 +10,8 @@
 - :mod:`.hinf` — bounded real lemma (analysis) and state-feedback H∞ / L2-gain synthesis (the
   one-vertex program of :mod:`.mixed`, pole regions and extra constraints included);
 - :mod:`.h2` — LQR as an SDP and H2 state feedback;
+- :mod:`.h2_riccati` — Riccati certificate of LQR / H2 state feedback where the SDP's design
+  fails verification;
 - :mod:`.hinf_riccati` — the game Riccati bracket of γ* and the Riccati route of state-feedback H∞;
 - :mod:`.hinf_output` — full-order output-feedback H∞ synthesis (projected and SGC LMIs);
 - :mod:`.hinf_output_riccati` — the Riccati route of output-feedback H∞ (sb10ad bracket,
