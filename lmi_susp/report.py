@@ -257,6 +257,9 @@ def summary(report: dict) -> str:
     if s:
         rows.append(("solver", f"{s.get('name')} {s.get('status')}, compile {s.get('setup_s', 0):.3f} s, "
                                f"solve {s.get('solve_s', 0):.3f} s, {s.get('iterations')} it."))
+    route = info.get("certificate") or info.get("route_choice")  # which route ran, and why
+    if route:
+        rows.append(("route", route))
     rows.append(("verification", "PASSED" if v.get("passed") else f"FAILED: {v.get('reason', '')}"))
     if report.get("message"):
         rows.append(("message", report["message"]))

@@ -206,6 +206,14 @@ def test_html_report_self_contained_and_equal_to_json(byo):
 
 
 # --- terminal ---------------------------------------------------------------------------------
+def test_terminal_says_which_route_ran_and_why(byo):
+    """The 2-state example plant: one SDP at the Riccati level is estimated far below LARGE_LEVEL_S, so
+    route auto solves the SDP and the summary says so."""
+    _, text, report, _ = byo
+    assert report["info"]["route_choice"].startswith("sdp: one SDP at the Riccati level estimated")
+    assert re.search(r"^route\s+sdp: one SDP at the Riccati level estimated", text, re.M)
+
+
 def test_terminal_prints_gain_with_units(byo):
     _, out, rep, _ = byo
     K = np.array(rep["controller"]["K"])
