@@ -267,8 +267,10 @@ class HinfOFOpts(_Opts):
     #: ``hybrid``: projected X/Y LMIs locate γ, the last solve in the full SGC form (default)
     formulation: Literal["hybrid", "projected", "sgc"] = "hybrid"
     #: sdp: the LMI programs; riccati: γ* from the sb10ad bracket, X, Y from regularised Riccati
-    #: equations, no SDP (D12, D21 of full rank; :func:`lmi_susp.lmi.hinf_output_riccati.riccati_output_feedback`)
-    route: Literal["sdp", "riccati"] = "sdp"
+    #: equations, no SDP (D12, D21 of full rank; :func:`lmi_susp.lmi.hinf_output_riccati.riccati_output_feedback`);
+    #: auto: riccati where D12, D21 have full rank and one SGC solve is estimated above 10 s, else
+    #: (and when riccati gives no certificate) sdp (:mod:`lmi_susp.lmi.hinf_output_route`)
+    route: Literal["auto", "sdp", "riccati"] = "auto"
 
 
 class H2SOFOpts(_Opts):
@@ -452,13 +454,12 @@ def _sf_mixed(plant, o: SFMixedOpts, solver, vertices):
 
 
 def _hinf_of(plant, o: HinfOFOpts, solver, vertices):
-    from .lmi.hinf_output import hinf_output_feedback
-    from .lmi.hinf_output_riccati import riccati_output_feedback
+    from .lmi.hinf_output_route import routed_output_feedback
 
-    if o.route == "riccati":
-        # eps, rho, accept_inaccurate, max_backoff, formulation are SDP settings: not used here
-        return riccati_output_feedback(plant, backoff=o.backoff, scaling=o.scaling)
-    return hinf_output_feedback(plant, solver=solver, **o.model_dump(exclude={"method", "route"}))
+    # eps, rho, accept_inaccurate, max_backoff, formulation are SDP settings: the Riccati route
+    # does not use them
+    return routed_output_feedback(plant, route=o.route, solver=solver,
+                                  **o.model_dump(exclude={"method", "route"}))
 
 
 def _h2_sof(plant, o: H2SOFOpts, solver, vertices):

@@ -642,6 +642,17 @@ def _phase2_projected(sp: GeneralizedPlant, gs_b: float, solver: str, eps: float
     return K0s, lmis, info, si, msg
 
 
+def sgc_program_size(plant: GeneralizedPlant, limit: float | None = None):
+    """Size of the SGC program of :func:`build_lmis` from the dimensions alone — variables
+    ``X, Y`` (symmetric), ``Â, B̂, Ĉ, D̂``, γ; PSD cones ``L∞`` (order ``2n + n_w + n_z``) and
+    ``L_XY`` (order ``2n``) — by :func:`lmi_susp.lmi.size.check_dimensions`, which raises
+    :class:`~lmi_susp.errors.ProblemError` when it cannot fit ``limit`` bytes (default: this
+    machine's memory)."""
+    n, nw, nu, nz, ny = plant.n, plant.nw, plant.nu, plant.nz, plant.ny
+    return check_dimensions(n * (n + 1) + n * n + n * ny + nu * n + nu * ny + 1,
+                            [2 * n + nw + nz, 2 * n], "output-feedback H∞ LMI program", limit)
+
+
 #: Estimated solve time [s] of the SGC program (:meth:`lmi_susp.lmi.size.ProgramSize.seconds`, 25
 #: iterations) above which the reconstruction tries the projected form first.
 PROJECTED_FIRST_S = 10.0
@@ -784,9 +795,7 @@ def hinf_output_feedback(P, *, nu: int | None = None, ny: int | None = None,
     for name, M in (("A", plant.A), ("B", plant.sys.B), ("C", plant.sys.C), ("D", plant.sys.D)):
         if not np.all(np.isfinite(np.asarray(M, float))):
             raise ProblemError(f"plant.{name}", "contains NaN or infinite entries")
-    n, nw, nu, nz, ny = plant.n, plant.nw, plant.nu, plant.nz, plant.ny
-    sgc_size = check_dimensions(n * (n + 1) + n * n + n * ny + nu * n + nu * ny + 1,
-                                [2 * n + nw + nz, 2 * n], "output-feedback H∞ LMI program")
+    sgc_size = sgc_program_size(plant)
     # a large SGC program: the final min-γ solve of a ladder rung and the reconstruction try the
     # projected form first (cones ≈ n + n_z, n + n_w, 2n instead of 2n + n_w + n_z; AC13, n = 28:
     # 32 s CPU against 91–100 s for one SGC solve), the SGC one only if that one does not end

@@ -196,7 +196,7 @@ def requirement_driven_state_feedback(plant, spec: dict, *, vertices=None, objec
 
 
 def requirement_driven_output_feedback(plant, spec: dict, *, solver: str = "clarabel",
-                                       backoffs=(0.01, 0.1, 0.3, 1.0, 3.0), route: str = "sdp",
+                                       backoffs=(0.01, 0.1, 0.3, 1.0, 3.0), route: str = "auto",
                                        **options) -> Design:
     """Full-order H∞ output feedback at increasing back-off levels until the loop requirements of
     ``spec`` hold (module docstring).
@@ -208,9 +208,9 @@ def requirement_driven_output_feedback(plant, spec: dict, *, solver: str = "clar
         Requirements; the loop ones (:data:`LOOP_REQUIREMENTS`) are checked.
     backoffs : sequence of float
         Back-off levels tried in order (γ = (1 + backoff)·γ*).
-    route : "sdp" | "riccati"
-        The design at each level: :func:`lmi_susp.lmi.hinf_output.hinf_output_feedback` (SDP) or
-        :func:`lmi_susp.lmi.hinf_output_riccati.riccati_output_feedback` (no SDP).
+    route : "auto" | "sdp" | "riccati"
+        The design at each level: :func:`lmi_susp.lmi.hinf_output_route.routed_output_feedback`
+        by this route (``auto``: the Riccati route, no SDP, for large regular plants, else the SDP).
     **options : passed to that function.
 
     Returns
@@ -221,16 +221,12 @@ def requirement_driven_output_feedback(plant, spec: dict, *, solver: str = "clar
         controller, and a message naming the requirements the best attempt (fewest failures,
         then lowest γ) missed.
     """
-    from .hinf_output import hinf_output_feedback
-    from .hinf_output_riccati import riccati_output_feedback
+    from .hinf_output_route import routed_output_feedback
 
     loop = _loop_spec(spec)
     attempts, best = [], None
     for b in backoffs:
-        if route == "riccati":
-            d = riccati_output_feedback(plant, backoff=b, **options)
-        else:
-            d = hinf_output_feedback(plant, solver=solver, backoff=b, **options)
+        d = routed_output_feedback(plant, route=route, solver=solver, backoff=b, **options)
         rec = {"backoff": b, "status": d.status, "gamma": d.gamma, "failed": []}
         attempts.append(rec)
         if not d.ok:
@@ -294,9 +290,8 @@ def meet_requirements(plant, design: Design, synthesis: dict, spec: dict, enforc
         return None
     opts = {k: synthesis[k] for k in ("scaling",) if k in synthesis}
     if method == "hinf_of":  # the redesign keeps the problem's route and LMI formulation
-        route = synthesis.get("route", "sdp")
-        if route != "riccati":
-            opts.update({k: synthesis[k] for k in ("formulation",) if k in synthesis})
+        route = synthesis.get("route", "auto")  # HinfOFOpts' default
+        opts.update({k: synthesis[k] for k in ("formulation",) if k in synthesis})
         new = requirement_driven_output_feedback(plant, loop, solver=solver, route=route, **opts)
     else:
         new = requirement_driven_state_feedback(
