@@ -1,18 +1,24 @@
-"""Scaling of H∞ output feedback (``hinf_of``) with the plant order: the Riccati route (no SDP)
-and the default SDP route, against the verified SLICOT sb10ad bisection.
+"""Scaling of H∞ output feedback (``hinf_of``) with the plant order: the default design
+(``route: auto``), the Riccati route (no SDP) and the SDP route, against the verified SLICOT
+sb10ad bisection.
 
 Usage::
 
-    python benchmarks/bench_of_scale.py [--riccati-sizes 10,20,30,40,48,60] [--sdp-sizes 10,20,30,40]
-                                        [--timeout 600] [--rows rows.jsonl] [--table table.md]
+    python benchmarks/bench_of_scale.py [--default-sizes 20,40,48,60] [--riccati-sizes 10,20,30,40,48,60]
+                                        [--sdp-sizes 10,20,30,40] [--timeout 600]
+                                        [--rows rows.jsonl] [--table table.md]
     python benchmarks/bench_of_scale.py --render rows.jsonl [more.jsonl ...]
 
 Plants: :func:`bench_scale.random_plant` ``(n, output_feedback=True)`` (seeded, stable, 3 w + 3
 noise inputs, 3 u, 3 y, ``D12 = [0; I]``, ``D21 = [0 I]``). Each case runs in its own process
 (``--one ROUTE N``), so that the peak resident memory (``resource.getrusage``) is its own; a case
-that does not finish within ``--timeout`` seconds of wall time is reported as such.
+that does not finish within ``--timeout`` seconds of wall time is reported as such. Route
+``default`` is ``synthesis: {method: hinf_of}`` without a route (by default only these rows run).
 
-Columns: wall and CPU time of the design alone (``time.perf_counter`` / ``time.process_time``),
+Columns: ``ran`` = the route that produced the design (``info["route"]``), ``sgc_estimate_s`` =
+the estimated time of one SGC solve that ``auto`` decides on (:mod:`lmi_susp.lmi.hinf_output_route`),
+``load`` = the 1-minute load average at the end of the case (``os.getloadavg``); wall and CPU
+time of the design alone (``time.perf_counter`` / ``time.process_time``),
 the number of conic solves (calls of ``cvxpy.Problem.solve``) and their interior-point
 iterations, peak RSS of the process after the design, γ* (``gamma_opt``), γ_b (the certified
 level), the closed-loop H∞ norm by Hamiltonian bisection (:func:`lmi_susp.check.verify.verify`,
@@ -25,6 +31,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import resource
 import sys
 import time
@@ -32,8 +39,9 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-COLUMNS = ("route", "n", "status", "wall_s", "cpu_s", "solves", "iterations", "peak_mb", "gamma_opt",
-           "gamma", "hinf_norm", "passed", "sb10ad_gamma", "sb10ad_wall_s", "sb10ad_cpu_s")
+COLUMNS = ("route", "ran", "sgc_estimate_s", "n", "status", "wall_s", "cpu_s", "load", "solves",
+           "iterations", "peak_mb", "gamma_opt", "gamma", "hinf_norm", "passed", "sb10ad_gamma",
+           "sb10ad_wall_s", "sb10ad_cpu_s")
 
 
 def run_one(route: str, n: int) -> dict:
@@ -59,8 +67,10 @@ def run_one(route: str, n: int) -> dict:
     cp.Problem.solve = counted
     P = random_plant(n, output_feedback=True)
     t0, c0 = time.perf_counter(), time.process_time()
-    d = synthesize(P, {"method": "hinf_of", "route": route})
-    row = {"route": route, "n": n, "status": d.status, "wall_s": time.perf_counter() - t0,
+    d = synthesize(P, {"method": "hinf_of", **({} if route == "default" else {"route": route})})
+    row = {"route": route, "ran": d.info.get("route"), "sgc_estimate_s": d.info.get("sgc_estimate_s"),
+           "route_choice": d.info.get("route_choice"), "n": n, "status": d.status,
+           "wall_s": time.perf_counter() - t0,
            "cpu_s": time.process_time() - c0, **calls,
            "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
            "gamma_opt": d.gamma_opt, "gamma": d.gamma, "solver": d.solver.name if d.solver else None}
@@ -70,7 +80,8 @@ def run_one(route: str, n: int) -> dict:
         row.update(hinf_norm=v["hinf_norm"], passed=v["passed"], lmi_min_eig=v["lmi_min_eig"])
     t0, c0 = time.perf_counter(), time.process_time()
     row["sb10ad_gamma"], _ = hinfsyn_bisect(P, rtol=1e-7)
-    row.update(sb10ad_wall_s=time.perf_counter() - t0, sb10ad_cpu_s=time.process_time() - c0)
+    row.update(sb10ad_wall_s=time.perf_counter() - t0, sb10ad_cpu_s=time.process_time() - c0,
+               load=os.getloadavg()[0])
     return row
 
 
@@ -89,6 +100,8 @@ def _fmt(key: str, v) -> str:
         return f"{v:.3g}"
     if key == "peak_mb":
         return f"{v:.0f}"
+    if key == "load":
+        return f"{v:.1f}"
     return f"{v:.7g}"
 
 
@@ -102,8 +115,9 @@ def table(rows) -> str:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--riccati-sizes", default="10,20,30,40,48,60")
-    ap.add_argument("--sdp-sizes", default="10,20,30,40")
+    ap.add_argument("--default-sizes", default="20,40,48,60")
+    ap.add_argument("--riccati-sizes", default="")
+    ap.add_argument("--sdp-sizes", default="")
     ap.add_argument("--timeout", type=float, default=600.0, help="wall seconds per case")
     ap.add_argument("--rows", help="append each row as a JSON line to this file")
     ap.add_argument("--table", help="write the markdown table to this file")
@@ -119,7 +133,8 @@ def main(argv=None) -> int:
         return 0
     sizes = lambda s: [int(x) for x in s.split(",") if x]  # noqa: E731
     rows = []
-    for route, ns in (("riccati", sizes(a.riccati_sizes)), ("sdp", sizes(a.sdp_sizes))):
+    for route, ns in (("default", sizes(a.default_sizes)), ("riccati", sizes(a.riccati_sizes)),
+                      ("sdp", sizes(a.sdp_sizes))):
         for n in ns:
             row = _child(route, n, a.timeout)
             rows.append(row)
