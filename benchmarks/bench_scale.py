@@ -311,6 +311,10 @@ def run_case(case: str, n: int) -> dict:
             row["gamma_b"] = d.gamma
         if case.startswith("sf_hinf"):
             row["riccati_gamma"] = hinf_sf_gamma(P, rtol=1e-9)
+            row["route_choice"] = d.info.get("route_choice")
+            if d.K is not None:  # how gentle the gain is: its norm and the fastest loop pole
+                row["gain_norm"] = float(np.linalg.norm(d.K, 2))
+                row["fastest_pole_rad_s"] = float(np.max(np.abs(np.linalg.eigvals(P.A - P.B2 @ d.K))))
         if case in ("h2_robust", "h2_pdlf") and d.K is not None:
             from lmi_susp.check.robust import check_plants
             from lmi_susp.lmi.channels import channel
