@@ -172,9 +172,10 @@ def classify(i: int, method: str = "sf_hinf", d12_scale: float = 1.0) -> dict:
         row["riccati_gamma"] = float(hinf_sf_gamma(P, rtol=1e-9))
     except ValueError:
         row["riccati_gamma"] = None
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     d = hinf_state_feedback(P)
-    row.update(status=d.status, gamma_opt=d.gamma_opt, gamma=d.gamma, seconds=time.perf_counter() - t0)
+    row.update(status=d.status, gamma_opt=d.gamma_opt, gamma=d.gamma, seconds=time.perf_counter() - t0,
+               cpu_seconds=time.process_time() - c0)
     passed = False
     if d.ok:
         v = verify(P, d)
@@ -194,7 +195,7 @@ def classify(i: int, method: str = "sf_hinf", d12_scale: float = 1.0) -> dict:
 
 def summary(rows) -> dict:
     """Counts per class, the largest ``|gamma_rel_gap|`` of the exit-0 designs, the summed
-    design time [s] (wall; ``cpu_seconds``: process CPU time, recorded for LQR / H2) and
+    design time [s] (wall; ``cpu_seconds``: process CPU time) and
     (LQR / H2) how many designs took the Riccati certificate
     (:mod:`lmi_susp.lmi.h2_riccati`)."""
     out = {k: sum(r["class"] == k for r in rows)

@@ -176,7 +176,9 @@ def _check_riccati_gamma(plant: GeneralizedPlant, design: Design, out: dict) -> 
     """γ* of a state-feedback H∞ design against the Riccati (game ARE) bisection optimum
     (:func:`lmi_susp.check.riccati.hinf_sf_gamma`, needs D12 of full column rank): no LMI may
     claim a level more than 1e-4 below it (the bisection's accuracy on badly scaled plants is
-    ~5e-5), and an unconstrained nominal design must reach it within 1e-3."""
+    ~5e-5) — unless the verified closed-loop norm ``out["hinf_norm"]`` is itself below it, which
+    refutes the reference (``out["riccati_reference"]`` says so) — and an unconstrained nominal
+    design must reach it within 1e-3."""
     from .riccati import hinf_sf_gamma
 
     if np.linalg.matrix_rank(plant.D12) < plant.nu:
@@ -188,6 +190,13 @@ def _check_riccati_gamma(plant: GeneralizedPlant, design: Design, out: dict) -> 
     rel = design.gamma_opt / g_ric - 1
     out["riccati_gamma"] = g_ric
     out["gamma_opt_vs_riccati"] = rel
+    norm = out.get("hinf_norm")
+    if rel < -1e-4 and norm is not None and np.isfinite(norm) and norm < g_ric * (1 - 1e-4):
+        # the verified closed loop itself beats the "optimum": the bisection is wrong (its CARE
+        # test fails spuriously; seen with cheap control, ‖B R⁻¹ Bᵀ‖/‖Q‖ ≈ 1e8), not the design
+        out["riccati_reference"] = (f"contradicted by the verified closed loop (‖T‖∞ = {norm:.8g} "
+                                    f"< {g_ric:.8g}): not used")
+        return []
     if rel < -1e-4:  # below the optimum beyond the reference's own accuracy: a contradiction
         return [f"LMI γ* = {design.gamma_opt:.8g} is below the Riccati optimum {g_ric:.8g}"]
     if design.info.get("riccati_comparable") and rel > 1e-3:
