@@ -15,9 +15,11 @@ the engine of ``lmi-susp sweep``); the table keeps the plant order.
 
 Plants: ``../shared/benchmarks/compleib/plants.json`` (Leibfritz 2004, COMPleib 1.1), SLICOT
 references: ``slicot_references.json`` there (sb10ad bisected to its best verified γ; only where
-the Glover–Doyle assumptions hold). For each plant we run
-:func:`lmi_susp.lmi.hinf_output.hinf_output_feedback` (Clarabel, back-off 1 %), verify the
-closed loop independently (:func:`lmi_susp.check.verify.verify`: poles, Hamiltonian-bisection H∞ norm,
+the Glover–Doyle assumptions hold). For each plant we run the default ``hinf_of`` design
+(:func:`lmi_susp.lmi.hinf_output_route.routed_output_feedback`, ``route: auto``: the Riccati
+route, no SDP, where D12 / D21 have full rank and one SGC solve is estimated above 10 s — of the
+plants with nx ≤ 60 only EB5, where it finds no certificate — else, and as its fallback,
+:func:`lmi_susp.lmi.hinf_output.hinf_output_feedback`, Clarabel; back-off 1 %), verify the closed loop independently (:func:`lmi_susp.check.verify.verify`: poles, Hamiltonian-bisection H∞ norm,
 LMI re-evaluation) and classify:
 
 - ``match``: |γ*_LMI − γ_SLICOT| ≤ 1e-4 γ_SLICOT;  ``beats``: γ*_LMI < γ_SLICOT (1 − 1e-4);
@@ -40,7 +42,7 @@ from pathlib import Path
 
 import numpy as np
 
-from lmi_susp.lmi.hinf_output import hinf_output_feedback
+from lmi_susp.lmi.hinf_output_route import routed_output_feedback
 from lmi_susp.plant import GeneralizedPlant
 from lmi_susp.check.verify import verify
 from lmi_susp.sweeps.execute import execute
@@ -77,7 +79,7 @@ def run_one(name: str, d: dict, ref: dict, max_nx: int, solver: str = "clarabel"
     P = compleib_plant(d)
     t0, c0 = time.perf_counter(), time.process_time()
     try:
-        des = hinf_output_feedback(P, solver=solver)
+        des = routed_output_feedback(P, solver=solver)
     except Exception as err:  # report, never crash the table
         row.update(status="failed", note=f"{type(err).__name__}: {err}", time_s=time.perf_counter() - t0)
         return row
@@ -89,7 +91,8 @@ def run_one(name: str, d: dict, ref: dict, max_nx: int, solver: str = "clarabel"
     row["attempts"] = list(des.solver.attempts) if des.solver else []
     row["info"] = {k: des.info.get(k) for k in ("scaling", "rho", "backoff_used", "bound_active", "cond_I_minus_XY", "cond_P",
                                                 "phase1_status", "phase2_status", "gamma_at_stop",
-                                                "xy_unbounded")}
+                                                "xy_unbounded", "route", "route_choice",
+                                                "sgc_estimate_s")}
     if not des.ok:
         row.update(status=des.status, note=des.message)
         return row
@@ -109,6 +112,12 @@ def run_one(name: str, d: dict, ref: dict, max_nx: int, solver: str = "clarabel"
     if not des.info.get("gamma_opt_certified", True):
         status += " (γ* inaccurate)"
         note = (note + "; " if note else "") + "min-γ solve stopped 'inaccurate': γ* is not an optimum, γ is certified"
+    if des.info.get("route") == "riccati":
+        est = des.info.get("sgc_estimate_s")
+        note = (note + "; " if note else "") + ("route riccati (no SDP; one SGC solve estimated "
+                                                + (f"{est:.3g} s)" if est is not None else "too large)"))
+    elif (des.info.get("route_choice") or "").startswith("riccati"):  # tried, fell back to the SDP
+        note = (note + "; " if note else "") + f"route auto: {des.info['route_choice']}"
     if des.info.get("backoff_used", 0.01) > 0.01:
         note = (note + "; " if note else "") + f"back-off raised to {des.info['backoff_used']:g}"
     if g_ref:
@@ -177,6 +186,17 @@ NOTES = """
   rung's first solve, when it ends optimal, for the X/Y-balanced coordinates of the γ-normalised
   plant (X, Y are invariant under that normalisation; no second locating solve) and make the
   final min-γ solve and the reconstruction in the projected form first, SGC only as fallback.
+- **route auto** (the default `hinf_of` since session 20, `lmi/hinf_output_route.py`): the
+  Riccati route (no SDP) needs D12 / D21 of full rank, and auto takes it only where one SGC solve
+  is estimated above 10 s. Of the 55 plants with nx ≤ 60, ten have full-rank D12 / D21 (AC4, DIS5,
+  NN14, REA4, AC8, EB1, EB3, HE6, JE3, EB5) and only EB5 is above the threshold (estimate 49 s;
+  HE6 6.6 s, JE3 9.6 s); on EB5 the Riccati route finds no certificate (sb10ad admits 0.856, its
+  own verified level is 1.797), so the SDP runs after 0.19 s and the row keeps its SDP result.
+  No row changed route. JE1, DLR2, CM2 have D21 rank-deficient (rank 0 of 5, 0 of 2, 1 of 2):
+  no Riccati route, still timeouts. `route: riccati` forced on the regular plants (not the
+  default; 0.01–0.18 s CPU each): DIS5, NN14, AC8, EB3 certified, γ* −2.0e-6 / +7.9e-9 / −2.0e-7
+  / +4.4e-7 vs SLICOT; no certificate on AC4, HE6, JE3 (D21 square, Y∞ singular) and EB1, EB5
+  (sb10ad's bracket 2.43 / 0.856 below its verified level 3.10 / 1.80).
 - **infimal**: D12 or D21 rank-deficient (or j-axis zeros): the optimum is not attained, X, Y grow
   without bound; with X, Y ⪯ ρI the LMI returns the infimal γ within the bound, flagged, and the
   controller still verifies. No Riccati reference exists for these (sb10ad's assumptions fail).
@@ -274,11 +294,14 @@ def write_markdown(rows: list[dict], out: Path, total_s: float, run_info: str = 
     lines = [
         "# COMPleib: full-order H∞ output feedback by LMI",
         "",
-        "Generated by `python benchmarks/compleib_run.py` (`hinf_output_feedback` defaults: Clarabel,",
-        "Riccati-started projected LMIs where sb10ad's assumptions hold, else the scaling ladder;",
-        "back-off 1 %; each plant in a forked process with a wall-clock timeout; closed loop verified",
-        "by Hamiltonian bisection). Time = wall-clock seconds of the design (CPU seconds beside it where",
-        "measured). γ* = LMI optimum,",
+        "Generated by `python benchmarks/compleib_run.py` (the default `hinf_of`, `route: auto`: the",
+        "Riccati route, no SDP, where D12 / D21 have full rank and one SGC solve is estimated above",
+        "10 s — of nx ≤ 60 only EB5, where it finds no certificate —, else and as its fallback",
+        "`hinf_output_feedback` defaults: Clarabel, Riccati-started projected LMIs where sb10ad's",
+        "assumptions hold, else the scaling ladder; back-off 1 %; each plant in a forked",
+        "process with a wall-clock timeout; closed loop verified by Hamiltonian bisection). Time =",
+        "wall-clock seconds of the design (CPU seconds beside it where measured). γ* = LMI optimum",
+        "(route riccati: the upper end of the sb10ad bracket, certified at γ by the Riccati X, Y),",
         "γ = certified back-off level, ‖T‖∞ = verified closed-loop norm of the returned controller,",
         "SLICOT γ = sb10ad bisected to its best verified γ (only where the Glover–Doyle assumptions hold).",
         *([f"Run: {run_info}"] if run_info else []),
