@@ -18,12 +18,13 @@
   ``info["route_choice"]`` why (with the estimate), ``info["sgc_estimate_s"]`` the estimate.
 
 The threshold is measured (docs/performance.md, "hinf_of route auto"): on the seeded bench plants
-(:func:`benchmarks.bench_scale.random_plant`, 3 w + 3 noise, 3 u, 3 y) the estimate is 4.4 / 8.5 /
-15 / 19.5 / 58 s at n = 20 / 24 / 28 / 30 / 40 and the SDP route takes 1.9 s CPU at n = 20, 8.9 s
-at 30 and 350 s at 40, while the Riccati route takes 0.1–0.4 s there with γ* within 7e-7 of the
+(``benchmarks/bench_scale.py`` ``random_plant``, 3 w + 3 noise, 3 u, 3 y) the estimate is 4.4 /
+8.5 / 15 / 19.5 / 58 s at n = 20 / 24 / 28 / 30 / 40 and the SDP route takes 1.9–2.2 / 2.8–3.5 /
+5.3 / 8.9 / 350 s CPU, while the Riccati route takes 0.1–0.4 s there with γ* within 7e-7 of the
 verified sb10ad level. At 10 s every problem file and every COMPleib plant of up to 24 states
 keeps the SDP route (largest: JE3 9.6 s, ``full_car_hinf_of`` 5.5 s); of COMPleib only EB5
-(n = 40, 49 s) is regular and above it.
+(n = 40, 49 s) is regular and above it, and there the Riccati route finds no certificate
+(sb10ad admits a level below its own verified one) and the SDP runs after 0.19 s.
 """
 
 from __future__ import annotations
