@@ -34,7 +34,9 @@ Other paths: ``h2_sf`` (:func:`lmi_susp.lmi.h2.h2_state_feedback`), ``sf_mixed``
 the H∞ bound :data:`MIXED_GAMMA`·γ* on the whole w → z), ``h2_robust`` (common-X robust H2 on
 the two vertices of :func:`vertices`), ``h2_pdlf`` (the same polytope with vertex-dependent
 Lyapunov matrices, :func:`lmi_susp.lmi.dilated.pdlf_h2_state_feedback`), ``sf_constrained``
-(one energy-to-peak limit, :func:`peak_limit`), ``lqr_sdp``, ``lqr_riccati``, ``hinf_of``.
+(one energy-to-peak limit, :func:`peak_limit`), ``lqr_sdp``, ``lqr_riccati``, ``hinf_of`` (the SDP
+route, :func:`lmi_susp.lmi.hinf_output.hinf_output_feedback`), ``hinf_of_auto`` (the default
+``route: auto``, :func:`lmi_susp.lmi.hinf_output_route.routed_output_feedback`).
 """
 
 from __future__ import annotations
@@ -49,7 +51,7 @@ import time
 import numpy as np
 
 CASES = ("sf_hinf", "sf_hinf_auto", "sf_hinf_riccati", "sf_hinf_mingamma", "riccati_sf", "lqr_sdp", "lqr_riccati",
-         "hinf_of", "h2_sf", "sf_mixed", "h2_robust", "h2_pdlf", "sf_constrained", "sf_brl_bare",
+         "hinf_of", "hinf_of_auto", "h2_sf", "sf_mixed", "h2_robust", "h2_pdlf", "sf_constrained", "sf_brl_bare",
          "sf_brl_x", "sf_brl_soc", "sf_brl_diag", "sf_feas_x", "sf_feas_x_ric", "sf_feas_soc",
          "sf_feas_diag", "sf_feas_xonly_diag")
 #: Relative size of the polytope of the robust cases: vertices ``A ± DELTA·ΔA``, ‖ΔA‖₂ = 1.
@@ -237,7 +239,7 @@ def run_case(case: str, n: int) -> dict:
     from lmi_susp.check.verify import verify
     from lmi_susp.lmi.h2 import lqr_sdp, lqr_weights
 
-    P = random_plant(n, output_feedback=case == "hinf_of")
+    P = random_plant(n, output_feedback=case.startswith("hinf_of"))
     row = {"case": case, "n": n}
     if case == "sf_mixed":  # the reference γ* fixes the H∞ bound; not part of the timing
         gamma_mixed = MIXED_GAMMA * hinf_sf_gamma(P, rtol=1e-9)
@@ -268,6 +270,9 @@ def run_case(case: str, n: int) -> dict:
     elif case == "hinf_of":
         from lmi_susp.lmi.hinf_output import hinf_output_feedback
         d = hinf_output_feedback(P)
+    elif case == "hinf_of_auto":
+        from lmi_susp.lmi.hinf_output_route import routed_output_feedback
+        d = routed_output_feedback(P)
     elif case == "h2_sf":
         from lmi_susp.lmi.h2 import h2_state_feedback
         d = h2_state_feedback(P)
@@ -421,7 +426,7 @@ def main(argv=None):
         with open(path) as f:
             rows += [json.loads(ln) for ln in f if ln.startswith("{")]
     for case in [] if a.rows else a.cases.split(","):
-        sizes = a.of_sizes if case == "hinf_of" else a.sizes
+        sizes = a.of_sizes if case.startswith("hinf_of") else a.sizes
         ns = [int(s) for s in sizes.split(",")]
         for k, n in enumerate(ns):
             r = _child(case, n, a.timeout)

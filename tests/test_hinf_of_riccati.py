@@ -93,7 +93,9 @@ def test_unstable_plant_against_sb10ad_and_sdp(seed):
 
 def test_quarter_car_comfort_and_handling():
     """Seed 001: comfort certified (separate ε in the two Riccati equations); handling, where
-    sb10ad admits a level far below its own verified one, fails without a controller."""
+    sb10ad admits a level (0.946) far below its own verified one (1.0457), is certified by the
+    certificate bisection — an upper bound, 1.2e-3 above the verified level here — and without
+    that bisection fails without a controller."""
     from lmi_susp.models.quarter_hinf import quarter_hinf_plant
 
     P = quarter_hinf_plant(variant="comfort")
@@ -102,8 +104,18 @@ def test_quarter_car_comfort_and_handling():
     _check_design(P, d, g_ref)
     assert d.info["eps"] != d.info["eps_filter"]
     P = quarter_hinf_plant(variant="handling")
-    d = riccati_output_feedback(P)
     g_ref, _ = hinfsyn_bisect(P, rtol=1e-7)
+    d = riccati_output_feedback(P)
+    assert d.info["gamma_opt_source"] == "riccati certificate bisection"
+    assert g_ref > 1.05 * d.info["sb10ad_bracket"]
+    assert g_ref * (1 - 1e-6) <= d.gamma_opt <= g_ref * (1 + 2e-3)
+    assert hinf_norm(P.close_output_feedback(d.controller))[0] <= d.gamma * (1 + 1e-6)
+    assert verify(P, d)["passed"]
+    with pytest.MonkeyPatch.context() as mp:
+        from lmi_susp.lmi import hinf_output_riccati
+
+        mp.setattr(hinf_output_riccati, "CERT_MAX_FACTOR", 1.0)
+        d = riccati_output_feedback(P)
     assert d.status == "failed" and d.controller is None and d.gamma_opt is None
     assert g_ref > 1.05 * d.info["gamma_bracket"]
 
@@ -198,3 +210,19 @@ def test_cli_violating_plant_exit_2_names_route(tmp_path, capsys):
     assert main(["solve", str(path)]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "synthesis.route" in err and "D21" in err
+
+
+def test_certificate_bisection_on_compleib_eb5():
+    """COMPleib EB5 (40 states): sb10ad admits 0.856 but its verified level is 1.79729 (SLICOT
+    reference file); the route's own certificate bisection reaches it within 1e-5 in seconds
+    (the SDP route took 227–354 s), verified."""
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    import compleib_run as cr
+
+    P = cr.compleib_plant(cr.load_plants()["EB5"])
+    ref = cr.load_refs()["EB5"]["gamma_bisection"]
+    d = riccati_output_feedback(P)
+    assert d.info["gamma_opt_source"] == "riccati certificate bisection"
+    assert ref * (1 - 1e-6) <= d.gamma_opt <= ref * (1 + 1e-5)
+    assert hinf_norm(P.close_output_feedback(d.controller))[0] <= d.gamma * (1 + 1e-6)
+    assert verify(P, d)["passed"]

@@ -101,13 +101,16 @@ def test_rank_deficient_d21_above_the_threshold_stays_sdp():
 
 
 def test_fallback_to_sdp_when_the_riccati_route_fails(monkeypatch):
-    """Seed 001's handling plant (6 states), with the threshold lowered to 0 s: the Riccati route
-    finds no strict certificate (sb10ad's bracket 0.946 is below its own verified level 1.0457),
-    so the SDP route designs it; its attempts come first, the choice says why; γ* within 1e-4 of
-    the verified sb10ad level."""
+    """Seed 001's handling plant (6 states), with the threshold lowered to 0 s and the
+    certificate bisection switched off (``CERT_MAX_FACTOR = 1``): the Riccati route finds no
+    strict certificate (sb10ad's bracket 0.946 is below its own verified level 1.0457), so the
+    SDP route designs it; its attempts come first, the choice says why; γ* within 1e-4 of the
+    verified sb10ad level."""
+    from lmi_susp.lmi import hinf_output_riccati
     from lmi_susp.models.quarter_hinf import quarter_hinf_plant
 
     monkeypatch.setattr(hr, "AUTO_RICCATI_S", 0.0)
+    monkeypatch.setattr(hinf_output_riccati, "CERT_MAX_FACTOR", 1.0)
     P = quarter_hinf_plant(variant="handling")
     d = synthesize(P, {"method": "hinf_of"})
     assert d.info["route"] == "sdp" and d.solver.name == "clarabel"

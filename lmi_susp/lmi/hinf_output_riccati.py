@@ -62,6 +62,16 @@ Method:
    strictly feasible at γ_b this is the Gahinet–Apkarian construction of a controller of level
    γ_b (the central controller of Zhou–Doyle–Glover §17 is one of that family).
 
+4. Where no ε pair certifies ``γ_b`` — sb10ad's Riccati conditions can pass below the levels
+   its own controllers achieve (seed 001's handling plant: admitted 0.946, verified 1.0457;
+   COMPleib EB5: 0.856 against 1.797) — the route bisects on its own certificate
+   (:func:`_certificate_bisection`): levels ``γ*·2^(k/4)`` up to :data:`CERT_MAX_FACTOR`·γ*
+   until one is certified, then bisection to :data:`CERT_RTOL`; γ* is then the lowest certified
+   level (an upper bound on the optimum, ``info["gamma_opt_source"] = "riccati certificate
+   bisection"``, sb10ad's level in ``info["sb10ad_bracket"]``) and the controller is certified at
+   ``(1 + backoff)`` times it. Measured against the verified sb10ad level: EB5 +6.6e-6, EB1
+   +5.7e-6, a random 80-state plant +1.4e-4, the handling plant +1.2e-3 (docs/performance.md).
+
 No SDP is solved: ``solver.name = "slycot.sb10ad + scipy CARE"``, ``info["route"] = "riccati"``.
 ``Design.lmis`` holds every matrix above evaluated in numpy, so that
 :func:`lmi_susp.check.verify.verify` re-checks them beside the Hamiltonian closed-loop norm.
@@ -89,6 +99,10 @@ __all__ = ["riccati_assumptions", "regularised_xy", "projected_lmis", "riccati_o
 EPS = (1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 1e-5, 1e-6, 1e-8)
 #: Relative width of the sb10ad γ bisection (γ* is its upper end).
 BRACKET_RTOL = 1e-6
+#: When sb10ad's level is not certifiable: the certificate bisection's relative width and the
+#: largest multiple of the sb10ad level it searches (:func:`_certificate_bisection`).
+CERT_RTOL = 1e-5
+CERT_MAX_FACTOR = 4.0
 SOLVER_NAME = "slycot.sb10ad + scipy CARE"
 _U = np.finfo(float).eps
 
@@ -186,6 +200,90 @@ def _strict(lmis: dict, bounds: dict, factor: float = 10.0):
     return all(top[k] < -factor * bounds[k] for k in lmis), margins
 
 
+def _certificate(sp: GeneralizedPlant, gb: float, attempts: list):
+    """The certificate search of step 2–3 at the level ``gb`` on the scaled plant ``sp``: the
+    first ε pair whose projected LMIs, SGC matrix and closed loop hold strictly; ``((ε_x, ε_y),
+    K, lmis, info, margins)`` or ``None``. Appends one line per equal-ε pair to ``attempts``."""
+    # the control equation's ε sets Y (hence the Y-projected LMI's margin), the filter equation's
+    # ε sets X; both raise ρ(X∞Y∞). Equal ε first, then the other pairs by decreasing product
+    sols: dict = {}
+
+    def sol(e, filter_eq):
+        if (e, filter_eq) not in sols:
+            sols[e, filter_eq] = _riccati(sp, gb, e, filter_eq)
+        return sols[e, filter_eq]
+
+    pairs = sorted(((ex, ey) for ex in EPS for ey in EPS),
+                   key=lambda p: (p[0] != p[1], -p[0] * p[1], -p[1]))
+    found = None
+    for ex, ey in pairs:
+        tag = f"CARE ε={ex:g}" if ex == ey else f"CARE ε={ex:g} (control), {ey:g} (filter)"
+        Xi = sol(ex, False)
+        Yi = sol(ey, True) if Xi is not None else None
+        if Xi is None or Yi is None:
+            if ex == ey:
+                attempts.append(f"{tag}: no positive definite solutions")
+            continue
+        X, Y = sym(gb * np.linalg.inv(Yi)), sym(gb * np.linalg.inv(Xi))
+        lmis, bounds = projected_lmis(sp, X, Y, gb)
+        ok, margins = _strict(lmis, bounds)
+        if not ok:
+            if ex == ey:
+                attempts.append(f"{tag}: projected LMIs not strict (λ_max/rounding bound "
+                                + ", ".join(f"{k} {m:.2g}" for k, m in margins.items()) + ")")
+            continue
+        r = explicit_sgc(sp, X, Y, gb)
+        if r is None:
+            attempts.append(f"{tag}: explicit SGC variables: no admissible μ")
+            continue
+        Om, L = r
+        lmis["hinf_sgc"] = L
+        K0s, lmis, info2, msg = _certify(sp, X, Y, Om, gb, lmis)
+        if K0s is None:
+            attempts.append(f"{tag}: {msg}")
+            continue
+        loose = [k for k in ("hinf_sgc", "closed_loop_brl", "closed_loop_P") if not _strict(
+            {k: lmis[k]}, {k: lmis[k].shape[0] * _U * np.linalg.norm(lmis[k], 2)}, 1.0)[0]]
+        if loose:
+            attempts.append(f"{tag}: not strict at rounding level: {', '.join(loose)}")
+            continue
+        attempts.append(f"{tag}: certified")
+        found = ((ex, ey), K0s, lmis, info2, margins)
+        break
+    return found
+
+
+def _certificate_bisection(sp: GeneralizedPlant, gh: float, backoff: float, attempts: list):
+    """``(γ_c, found)`` when sb10ad's level ``gh`` is not certifiable at ``(1 + backoff)·gh``:
+    levels ``gh·2^(k/4)`` are tried up to :data:`CERT_MAX_FACTOR`·gh until one is certified,
+    then γ is bisected between it and the last uncertified one to :data:`CERT_RTOL`; ``γ_c`` is
+    the lowest certified level found and ``found`` the certificate at ``(1 + backoff)·γ_c``
+    (``(gh, None)`` when none is found). Measured: COMPleib EB5 (sb10ad admits 0.856, its verified
+    level is 1.797) and a random 80-state plant (admits 2.78057), docs/performance.md."""
+    lo, hi = gh, None
+    k = 1
+    while gh * 2.0 ** (k / 4) <= CERT_MAX_FACTOR * gh:
+        g = gh * 2.0 ** (k / 4)
+        if _certificate(sp, g, []) is not None:
+            hi = g
+            break
+        lo, k = g, k + 1
+    if hi is None:
+        attempts.append(f"certificate bisection: no certified level up to {CERT_MAX_FACTOR:g}× "
+                        "the sb10ad level")
+        return gh, None
+    while hi / lo - 1 > CERT_RTOL:
+        mid = np.sqrt(lo * hi)
+        if _certificate(sp, mid, []) is not None:
+            hi = mid
+        else:
+            lo = mid
+    found = _certificate(sp, (1.0 + backoff) * hi, attempts)
+    if found is None:
+        attempts.append("certificate bisection: no certificate at (1 + backoff)·γ_c")
+    return hi, found
+
+
 def riccati_output_feedback(P, *, nu: int | None = None, ny: int | None = None,
                             backoff: float = 0.01, scaling: str = "auto") -> Design:
     """Full-order H∞ output feedback ``u = K(s) y`` by the Riccati route (module docstring): γ*
@@ -205,9 +303,10 @@ def riccati_output_feedback(P, *, nu: int | None = None, ny: int | None = None,
     Returns
     -------
     Design
-        ``method="hinf_of"``, ``gamma_opt`` the sb10ad γ*, ``gamma`` = γ_b, ``lmis`` (numpy,
-        each ≺ 0), ``info["route"] = "riccati"``; status ``"infeasible"`` when the PBH test finds
-        a fixed unstable mode, ``"failed"`` when no ε gives a strict certificate at γ_b.
+        ``method="hinf_of"``, ``gamma_opt`` the sb10ad γ* (or the certificate bisection's level,
+        step 4 of the module docstring), ``gamma`` = γ_b, ``lmis`` (numpy, each ≺ 0),
+        ``info["route"] = "riccati"``; status ``"infeasible"`` when the PBH test finds a fixed
+        unstable mode, ``"failed"`` when no level up to ``CERT_MAX_FACTOR``·γ* is certified.
 
     Raises
     ------
@@ -257,55 +356,18 @@ def riccati_output_feedback(P, *, nu: int | None = None, ny: int | None = None,
         raise ProblemError("synthesis.route", "riccati: SLICOT sb10ad admits no γ (an imaginary-"
                                               "axis zero of P12 or P21, or (A, B2, C2) not "
                                               "stabilisable/detectable); use route sdp")
-    gb = (1.0 + backoff) * gh
-    gamma_opt, gamma_b = S.unscale_gamma(gh), S.unscale_gamma(gb)
-    attempts = [f"sb10ad bracket: γ* = {gamma_opt:.8g} (rtol {BRACKET_RTOL:g})"]
-    # the control equation's ε sets Y (hence the Y-projected LMI's margin), the filter equation's
-    # ε sets X; both raise ρ(X∞Y∞). Equal ε first, then the other pairs by decreasing product
-    sols: dict = {}
-
-    def sol(e, filter_eq):
-        if (e, filter_eq) not in sols:
-            sols[e, filter_eq] = _riccati(sp, gb, e, filter_eq)
-        return sols[e, filter_eq]
-
-    pairs = sorted(((ex, ey) for ex in EPS for ey in EPS),
-                   key=lambda p: (p[0] != p[1], -p[0] * p[1], -p[1]))
-    found = None
-    for ex, ey in pairs:
-        tag = f"CARE ε={ex:g}" if ex == ey else f"CARE ε={ex:g} (control), {ey:g} (filter)"
-        Xi = sol(ex, False)
-        Yi = sol(ey, True) if Xi is not None else None
-        if Xi is None or Yi is None:
-            if ex == ey:
-                attempts.append(f"{tag}: no positive definite solutions")
-            continue
-        X, Y = sym(gb * np.linalg.inv(Yi)), sym(gb * np.linalg.inv(Xi))
-        lmis, bounds = projected_lmis(sp, X, Y, gb)
-        ok, margins = _strict(lmis, bounds)
-        if not ok:
-            if ex == ey:
-                attempts.append(f"{tag}: projected LMIs not strict (λ_max/rounding bound "
-                                + ", ".join(f"{k} {m:.2g}" for k, m in margins.items()) + ")")
-            continue
-        r = explicit_sgc(sp, X, Y, gb)
-        if r is None:
-            attempts.append(f"{tag}: explicit SGC variables: no admissible μ")
-            continue
-        Om, L = r
-        lmis["hinf_sgc"] = L
-        K0s, lmis, info2, msg = _certify(sp, X, Y, Om, gb, lmis)
-        if K0s is None:
-            attempts.append(f"{tag}: {msg}")
-            continue
-        loose = [k for k in ("hinf_sgc", "closed_loop_brl", "closed_loop_P") if not _strict(
-            {k: lmis[k]}, {k: lmis[k].shape[0] * _U * np.linalg.norm(lmis[k], 2)}, 1.0)[0]]
-        if loose:
-            attempts.append(f"{tag}: not strict at rounding level: {', '.join(loose)}")
-            continue
-        attempts.append(f"{tag}: certified")
-        found = ((ex, ey), K0s, lmis, info2, margins)
-        break
+    g_sb = S.unscale_gamma(gh)
+    attempts = [f"sb10ad bracket: γ* = {g_sb:.8g} (rtol {BRACKET_RTOL:g})"]
+    found = _certificate(sp, (1.0 + backoff) * gh, attempts)
+    if found is None:  # sb10ad admits a level no certificate confirms: bisect on the certificate
+        attempts.append(f"no certificate at (1 + backoff)·γ*: certificate bisection above {g_sb:.8g}")
+        gh, found = _certificate_bisection(sp, gh, backoff, attempts)
+        if found is not None:
+            info.update(gamma_opt_source="riccati certificate bisection", sb10ad_bracket=g_sb,
+                        gamma_opt_reference=f"the lowest level the route certifies (rtol "
+                                            f"{CERT_RTOL:g}); sb10ad's bracket {g_sb:.8g} "
+                                            "was not certifiable")
+    gamma_opt, gamma_b = S.unscale_gamma(gh), S.unscale_gamma((1.0 + backoff) * gh)
     wall = time.perf_counter() - t0
     info.update({"gamma_bracket": gamma_opt, "wall_s": wall})
     if found is None:
@@ -314,9 +376,9 @@ def riccati_output_feedback(P, *, nu: int | None = None, ny: int | None = None,
         return Design(METHOD, FAILED, info=info,
                       solver=SolverInfo(SOLVER_NAME, FAILED, solve_s=wall, attempts=attempts),
                       message=f"hinf_of (route riccati): no strict certificate at γ_b = "
-                              f"{gamma_b:.6g} for any ε pair: the sb10ad level "
-                              f"{gamma_opt:.6g} may not be achievable (try a larger backoff or "
-                              f"route sdp)")
+                              f"{gamma_b:.6g} for any ε pair, nor at levels up to "
+                              f"{CERT_MAX_FACTOR:g}× it: the sb10ad level "
+                              f"{gamma_opt:.6g} may not be achievable (try route sdp)")
     e, K0s, lmis, info2, margins = found
     info.update(info2)
     info.update({"eps": e[0], "eps_filter": e[1], "lmi_margin_vs_rounding": margins})

@@ -23,8 +23,9 @@ The threshold is measured (docs/performance.md, "hinf_of route auto"): on the se
 5.3 / 8.9 / 350 s CPU, while the Riccati route takes 0.1–0.4 s there with γ* within 7e-7 of the
 verified sb10ad level. At 10 s every problem file and every COMPleib plant of up to 24 states
 keeps the SDP route (largest: JE3 9.6 s, ``full_car_hinf_of`` 5.5 s); of COMPleib only EB5
-(n = 40, 49 s) is regular and above it, and there the Riccati route finds no certificate
-(sb10ad admits a level below its own verified one) and the SDP runs after 0.19 s.
+(n = 40, 49 s) is regular and above it; there sb10ad admits a level below its own verified one,
+and the Riccati route's certificate bisection certifies it in 2 s (γ* +6.6e-6 above the verified
+sb10ad level; the SDP took 227 s wall).
 """
 
 from __future__ import annotations
