@@ -16,6 +16,8 @@
 - :mod:`.hinf_output` — full-order output-feedback H∞ synthesis (projected and SGC LMIs);
 - :mod:`.hinf_output_riccati` — the Riccati route of output-feedback H∞ (sb10ad bracket,
   regularised Riccati X, Y, LMIs checked in numpy; no SDP);
+- :mod:`.hinf_output_route` — ``synthesis.route`` of output-feedback H∞ (``auto``: the Riccati
+  route for large regular plants, the SDP otherwise and as its fallback);
 - :mod:`.reuse` — compiled cvxpy programs reused across sweep points (DPP);
 - :mod:`.requirement_driven`, :mod:`.of_constrained` — redesign for margins / bandwidth, and
   constrained output feedback;
