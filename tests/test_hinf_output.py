@@ -142,12 +142,12 @@ def test_explicit_sgc_controller_from_a_feasible_xy_meets_gamma():
     (Y/γ)² − 2Y/γ + γ⁻² − 1 < 0 ⇔ Y/γ ∈ (1 − √(2 − γ⁻²), 1 + √(2 − γ⁻²)), and XY > 1); the
     closed-form SGC variables give a controller whose closed loop, by Hamiltonian bisection, is
     stable with ‖T_zw‖∞ < 0.8."""
-    from lmi_susp.lmi.hinf_output import _certify, explicit_sgc
+    from lmi_susp.lmi.hinf_output import certify_sgc, explicit_sgc
 
     g, X, Y = 0.8, np.array([[1.2]]), np.array([[1.2]])
     Om, L = explicit_sgc(_SCALAR, X, Y, g)
     assert np.linalg.eigvalsh(L).max() < 0
-    K, lmis, info, msg = _certify(_SCALAR, X, Y, Om, g, {})
+    K, lmis, info, msg = certify_sgc(_SCALAR, X, Y, Om, g, {})
     assert K is not None, msg
     cl = _SCALAR.close_output_feedback(K)
     assert np.linalg.eigvals(np.asarray(cl.A)).real.max() < 0

@@ -43,7 +43,7 @@ Method (what :func:`hinf_output_feedback` does):
    SDPs in X, Y only, no SGC program. If any step fails, the ladder below takes over.
 2. The plant is balanced with :func:`lmi_susp.plant.scale` (Gramian balancing, diagonal fallback)
    and z, w are multiplied by ``1/√γ̃ₐ`` from a first solve so that the optimum is ≈ 1, then
-   re-solved in the coordinates that balance the solution's X and Y (:func:`_balance_xy`); the
+   re-solved in the coordinates that balance the solution's X and Y (:func:`balance_xy`); the
    effect of each step on the quarter car is measured in ``docs/quarter_hinf.md`` and
    ``tests/test_quarter_hinf.py``. The two locating solves use the projected LMIs in X, Y only
    (:func:`build_projected`, ``formulation="hybrid"``), the last one the SGC form below. X and Y
@@ -98,7 +98,7 @@ from .status import FAILED, INACCURATE, INFEASIBLE, OPTIMAL, SOLVED
 METHOD = "hinf_of"
 
 
-def _remove_d22(plant: GeneralizedPlant) -> GeneralizedPlant:
+def remove_d22(plant: GeneralizedPlant) -> GeneralizedPlant:
     """The same plant with ``D22 = 0`` (the loop shift ``y₀ = y − D22 u``)."""
     return GeneralizedPlant.from_matrices(
         plant.A, plant.B1, plant.B2, plant.C1, plant.C2, plant.D11, plant.D12, plant.D21, None,
@@ -442,7 +442,7 @@ def unbounded_xy_reason(plant: GeneralizedPlant, gamma: float) -> str | None:
 
 
 def _balance_from(sp: GeneralizedPlant, X, Y, max_cond: float = 1e6) -> GeneralizedPlant | None:
-    """``sp`` in the coordinates where ``Y = X = Σ`` (see :func:`_balance_xy`), or None."""
+    """``sp`` in the coordinates where ``Y = X = Σ`` (see :func:`balance_xy`), or None."""
     try:
         Lo = np.linalg.cholesky(X)
         Lc = np.linalg.cholesky(Y)
@@ -460,7 +460,7 @@ def _balance_from(sp: GeneralizedPlant, X, Y, max_cond: float = 1e6) -> Generali
         w=sp.w_names, u=sp.u_names, z=sp.z_names, y=sp.y_names, states=sp.state_names)
 
 
-def _balance_xy(sp: GeneralizedPlant, v, max_cond: float = 1e6) -> GeneralizedPlant | None:
+def balance_xy(sp: GeneralizedPlant, v, max_cond: float = 1e6) -> GeneralizedPlant | None:
     """State coordinates in which the min-γ solution has ``Y = X = Σ`` (diagonal), or None.
 
     With ``Y = L_c L_cᵀ``, ``X = L_o L_oᵀ``, ``L_oᵀ L_c = U Σ Vᵀ``: ``T = L_c V Σ^{-1/2}`` gives
@@ -476,7 +476,7 @@ def _balance_xy(sp: GeneralizedPlant, v, max_cond: float = 1e6) -> GeneralizedPl
 def _phase1(sp: GeneralizedPlant, solver: str, eps: float, rho: float, normalise: bool,
             formulation: str = "hybrid", projected_final: bool = False):
     """min γ on ``sp``; with ``normalise`` a second solve on the γ-normalised plant and a third in
-    the X/Y-balanced coordinates of that solution (:func:`_balance_xy`) — with
+    the X/Y-balanced coordinates of that solution (:func:`balance_xy`) — with
     ``projected_final`` (large programs) the second solve is skipped when the first ends optimal
     (its X, Y are those of the normalised plant); ``formulation``:
     ``"projected"`` (:func:`build_projected`, X and Y only), ``"sgc"`` (:func:`build_lmis`) or
@@ -538,7 +538,7 @@ def _phase1(sp: GeneralizedPlant, solver: str, eps: float, rho: float, normalise
         else:
             v, sb = min_gamma(sp, False, f"min γ, normalised by {cz:.3g}")
             si = SolverInfo.merged([si, sb], sb.status, [])
-        sp2 = _balance_xy(sp, v)
+        sp2 = balance_xy(sp, v)
         if sp2 is None and locate:  # no balancing coordinates: the final solve is made here
             v, sb = min_gamma(sp, True, f"min γ, normalised by {cz:.3g}")
             si = SolverInfo.merged([si, sb], sb.status, [])
@@ -575,13 +575,13 @@ def _phase2(sp: GeneralizedPlant, gs_b: float, solver: str, eps: float, rho: flo
     X, Y = _eval(v["X"]), _eval(v["Y"])
     Ah, Bh, Ch, Dh = (np.asarray(v[k].value, float).reshape(v[k].shape) for k in ("Ah", "Bh", "Ch", "Dh"))
     info["margin_t"] = float(v["t"].value)
-    K0s, lmis, info2, msg = _certify(sp, X, Y, (Ah, Bh, Ch, Dh), gs_b,
+    K0s, lmis, info2, msg = certify_sgc(sp, X, Y, (Ah, Bh, Ch, Dh), gs_b,
                                      {"hinf_sgc": _eval(v["Linf"]), "xy_coupling": _eval(v["Lxy"])})
     info.update(info2)
     return K0s, lmis, info, si, msg
 
 
-def _certify(sp: GeneralizedPlant, X, Y, sgc_vars, gs_b: float, lmis: dict):
+def certify_sgc(sp: GeneralizedPlant, X, Y, sgc_vars, gs_b: float, lmis: dict):
     """Controller from the SGC variables (:func:`reconstruct`) and its closed-loop certificate:
     Hurwitz (:func:`lmi_susp.check.verify.hurwitz`) and the bounded-real matrix at ``γ_b`` with
     ``P = Π₂ Π₁⁻¹`` ⪯ 0 (relative tolerance 1e-7). Returns ``(K̃ or None, lmis, info, message)``."""
@@ -619,7 +619,7 @@ def _phase2_projected(sp: GeneralizedPlant, gs_b: float, solver: str, eps: float
     """As :func:`_phase2` with the projected program instead of the SGC one: the max-margin
     ``(X, Y)`` of the projected LMIs at ``γ_b`` (:func:`build_projected`), the SGC controller
     variables in closed form (:func:`explicit_sgc`), then the same reconstruction and closed-loop
-    certificate (:func:`_certify`)."""
+    certificate (:func:`certify_sgc`)."""
     prob, v = build_projected(sp, gs_b, eps=eps, rho=rho)
     si = _solve(prob, solver)
     info = {"phase2_status": si.status, "phase2_form": "projected + explicit SGC variables"}
@@ -637,7 +637,7 @@ def _phase2_projected(sp: GeneralizedPlant, gs_b: float, solver: str, eps: float
         return None, {}, info, si, "explicit SGC variables: L∞ not negative definite"
     lmis = {k: _eval(e) for k, e in v["Linf"].items()}
     lmis.update({"hinf_sgc": L, "xy_coupling": _eval(v["Lxy"])})
-    K0s, lmis, info2, msg = _certify(sp, X, Y, Om, gs_b, lmis)
+    K0s, lmis, info2, msg = certify_sgc(sp, X, Y, Om, gs_b, lmis)
     info.update(info2)
     return K0s, lmis, info, si, msg
 
@@ -802,7 +802,7 @@ def hinf_output_feedback(P, *, nu: int | None = None, ny: int | None = None,
     # optimal (min γ) or its point does not certify (reconstruction)
     projected_first = formulation == "hybrid" and sgc_size.seconds() > PROJECTED_FIRST_S
     D22 = plant.D22
-    plant0 = _remove_d22(plant) if np.any(D22) else plant
+    plant0 = remove_d22(plant) if np.any(D22) else plant
     info: dict = {"n": plant.n, "d22_nonzero": bool(np.any(D22))}
     defect = stabilisability_defect(plant.A, plant.B2, plant.C2)
     if defect:

@@ -53,7 +53,7 @@ Method:
 3. The SGC controller variables follow in closed form from the projection lemma
    (:func:`lmi_susp.lmi.hinf_output.explicit_sgc`), the controller from the SGC reconstruction,
    and the closed loop is certified (Hurwitz, bounded-real matrix at ``γ_b`` with
-   ``P = Π₂Π₁⁻¹``) by the same code as the SDP route (``_certify`` of
+   ``P = Π₂Π₁⁻¹``) by the same code as the SDP route (``certify_sgc`` of
    :mod:`lmi_susp.lmi.hinf_output`); the route further requires the SGC matrix, the closed-loop
    bounded-real matrix and ``−P`` to have their largest eigenvalue below ``−N·u·‖M‖₂``
    (strict beyond the eigenvalue solver's rounding; the closed-loop matrices are products with
@@ -90,7 +90,7 @@ from ..errors import ProblemError
 from ..plant import GeneralizedPlant, as_plant, scale
 from .assumptions import stabilisability_defect
 from .blocks import sym
-from .hinf_output import METHOD, _certify, _remove_d22, explicit_sgc, restore_d22, riccati_bracket
+from .hinf_output import METHOD, certify_sgc, remove_d22, explicit_sgc, restore_d22, riccati_bracket
 from .status import FAILED, INFEASIBLE, OPTIMAL
 
 __all__ = ["riccati_assumptions", "regularised_xy", "projected_lmis", "riccati_output_feedback"]
@@ -238,7 +238,7 @@ def _certificate(sp: GeneralizedPlant, gb: float, attempts: list):
             continue
         Om, L = r
         lmis["hinf_sgc"] = L
-        K0s, lmis, info2, msg = _certify(sp, X, Y, Om, gb, lmis)
+        K0s, lmis, info2, msg = certify_sgc(sp, X, Y, Om, gb, lmis)
         if K0s is None:
             attempts.append(f"{tag}: {msg}")
             continue
@@ -347,7 +347,7 @@ def riccati_output_feedback(P, *, nu: int | None = None, ny: int | None = None,
     if defect:
         return Design(METHOD, INFEASIBLE, info=info,
                       message=f"no stabilising controller exists: {defect} (PBH test)")
-    plant0 = _remove_d22(plant) if np.any(plant.D22) else plant
+    plant0 = remove_d22(plant) if np.any(plant.D22) else plant
     sp, S = scale(plant0, scaling)
     info["scaling"] = S.method
     gh = riccati_bracket(sp, rtol=BRACKET_RTOL)

@@ -52,7 +52,7 @@ Method: the plant is balanced by :func:`lmi_susp.plant.scale` (Gramian and diago
 balancing, the second only when the first fails), w normalised to unit energy, each limited
 row divided by its limit; min μ, re-solved with the performance rows normalised by ``1/√μ̃``
 and then in the X/Y-balanced coordinates of that solution
-(:func:`lmi_susp.lmi.hinf_output._balance_xy`); then at ``γ_b = (1 + backoff)γ*`` a max-margin
+(:func:`lmi_susp.lmi.hinf_output.balance_xy`); then at ``γ_b = (1 + backoff)γ*`` a max-margin
 point (every LMI ``⪯ −tI``; an underestimated γ* has no margin: the next scaling, then the
 back-off ×10 up to ``max_backoff`` over the candidates by increasing γ*), the
 controller by :func:`lmi_susp.lmi.hinf_output.reconstruct`, and a numpy certificate of the
@@ -74,7 +74,7 @@ from ..plant import GeneralizedPlant, scale
 from .assumptions import stabilisability_defect
 from .blocks import brl_matrix, sym
 from .energy_peak import split_outputs
-from .hinf_output import _balance_xy, _remove_d22, build_lmis, reconstruct, restore_d22
+from .hinf_output import balance_xy, remove_d22, build_lmis, reconstruct, restore_d22
 from .regions import in_region, pole_margins, region_matrices
 from .solve import solve
 from .status import FAILED, INFEASIBLE, OPTIMAL, SOLVED
@@ -229,7 +229,7 @@ def _phase1(F, perf, cons, mode, solver, eps, rho, attempts, region):
                           region)
     infos.append(s1)
     best = (s1.status, mu1, F1) if s1.status in SOLVED and mu1 is not None else (si.status, mu * cz * cz, F1)
-    F2 = _balance_xy(F1, v1) if s1.status in SOLVED else None
+    F2 = balance_xy(F1, v1) if s1.status in SOLVED else None
     if F2 is not None:
         s2, mu2, _ = _min_mu(F2, perf, cons, mode, solver, eps, rho, "min μ, X/Y-balanced", attempts,
                              region)
@@ -352,7 +352,7 @@ def constrained_hinf_output_feedback(P: GeneralizedPlant, peaks: dict, energy: f
     if defect:
         return Design(METHOD, INFEASIBLE, info=info, message=f"no stabilising controller exists: {defect}")
     t0 = time.perf_counter()
-    P0 = _remove_d22(P) if np.any(P.D22) else P
+    P0 = remove_d22(P) if np.any(P.D22) else P
     attempts, solves, cands, statuses, tried = [], [], [], [], set()
     b, K0, c, msg, lmis, info2, si2 = backoff, None, None, "", {}, {}, None
 
