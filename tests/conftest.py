@@ -1,9 +1,11 @@
 """Test-suite settings: headless plotting, and numpy's global generator seeded per test (from the
 test's id), so that helpers which draw from it — ``control.rss`` — are reproducible; the seeded
-benchmark plant as a fixture."""
+benchmark plant and the random-plant suite as fixtures."""
 
+import importlib.util
 import os
 import zlib
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -33,3 +35,14 @@ def bench_plant():
                                               D12)
 
     return make
+
+
+@pytest.fixture(scope="session")
+def random_suite():
+    """The seeded random-plant suite, ``benchmarks/random_plants.py``, as a module
+    (``random_suite.random_plant(i, d12_scale)``, ``classify``, ``summary``)."""
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / "random_plants.py"
+    spec = importlib.util.spec_from_file_location("random_plants", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod

@@ -4,7 +4,6 @@ which the SDP gives no verified design, checked against scipy's CARE solved here
 the closed-loop cost of the returned gain by a balanced Lyapunov equation; an SDP-solvable
 plant keeps the SDP design."""
 
-import importlib.util
 from pathlib import Path
 
 import numpy as np
@@ -15,14 +14,6 @@ from lmi_susp.check.verify import verify
 from lmi_susp.lmi.h2 import h2_state_feedback, lqr_state_feedback
 from lmi_susp.lmi.h2_riccati import lqr_riccati_certificate
 
-_PATH = Path(__file__).resolve().parents[1] / "benchmarks" / "random_plants.py"
-
-
-def _suite():
-    spec = importlib.util.spec_from_file_location("random_plants", _PATH)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
 
 
 def _care_cost(P):
@@ -37,12 +28,12 @@ def _care_cost(P):
 # a cost 7 % below the CARE optimum; 38 badly scaled (n = 7), the SDP's refined pass raised
 # LinAlgError (singular R block) — before this certificate all three exited 1 unjustified
 @pytest.mark.parametrize("i", [1, 40, 38])
-def test_cheap_control_lqr_takes_the_riccati_certificate(i):
+def test_cheap_control_lqr_takes_the_riccati_certificate(i, random_suite):
     """The design is the Riccati certificate (the SDP's failure named), passes verify, its
     certified lower bound lies within 1e-6 below the CARE optimum and below the gain's own
     closed-loop cost, which is the CARE optimum within 1e-6 (the accuracy of the Lyapunov
     re-check on these loops: see the H2 test)."""
-    mod = _suite()
+    mod = random_suite
     P, _ = mod.random_plant(i, 1e-4)
     opt = _care_cost(P)
     d = lqr_state_feedback(P)
@@ -60,13 +51,13 @@ def test_cheap_control_lqr_takes_the_riccati_certificate(i):
 # plant: 1 (n = 13) SDP inaccurate; 5 (n = 12) SDP "optimal" 1.1e-4 above the optimum;
 # 77 (n = 11) SDP inaccurate
 @pytest.mark.parametrize("i", [1, 5, 77])
-def test_cheap_control_h2_takes_the_riccati_certificate(i):
+def test_cheap_control_h2_takes_the_riccati_certificate(i, random_suite):
     """H2: the certified upper bound ``tr(B1ᵀPB1)`` of the dual Lyapunov inequality is at least
     the gain's closed-loop cost (balanced Lyapunov) up to that re-check's accuracy, and within
     1e-6 of the CARE optimum; verify passes. On plant 77, four Lyapunov evaluations of the same
     loop (observability / controllability form, raw / balanced / Gramian coordinates) differ by
     up to 9e-7 relative, so 1e-6 is the resolution of the comparison."""
-    mod = _suite()
+    mod = random_suite
     P, _ = mod.random_plant(i, 1e-4)
     opt = _care_cost(P)
     d = h2_state_feedback(P)
@@ -80,10 +71,10 @@ def test_cheap_control_h2_takes_the_riccati_certificate(i):
 
 
 @pytest.mark.parametrize("design", [lqr_state_feedback, h2_state_feedback])
-def test_sdp_solvable_plant_keeps_the_sdp_design(design):
+def test_sdp_solvable_plant_keeps_the_sdp_design(design, random_suite):
     """Suite plant 5 without cheap control: the SDP's design passes verify and is returned
     (no Riccati route, no certificate attempt), at the CARE optimum within 1e-5."""
-    mod = _suite()
+    mod = random_suite
     P, _ = mod.random_plant(5)
     d = design(P)
     assert d.ok and "route" not in d.info and "certificate" not in d.info
@@ -100,11 +91,11 @@ def test_no_certificate_without_a_stabilising_riccati_solution():
     assert c is None and msg.startswith("CARE")
 
 
-def test_lqr_certificate_is_a_strict_point_below_the_maximal_solution():
+def test_lqr_certificate_is_a_strict_point_below_the_maximal_solution(random_suite):
     """Plant 1 (cheap control): the certificate's P is below the CARE solution (P* − P ⪰ 0 up
     to the CARE's own accuracy, relative to ‖P*‖) and its cost gap is the margin's, of the
     order DELTA = 1e-7; the stored LMI's largest eigenvalue is negative."""
-    mod = _suite()
+    mod = random_suite
     P, _ = mod.random_plant(1, 1e-4)
     Q, R, N = P.C1.T @ P.C1, P.D12.T @ P.D12, P.C1.T @ P.D12
     W = P.B1 @ P.B1.T

@@ -3,25 +3,15 @@ lightly damped / badly scaled / D11 ≠ 0, for state-feedback H∞ (against the 
 γ-bisection and the closed-loop Hamiltonian H∞ norm), LQR and H2 (against the CARE optimum and
 the closed-loop Lyapunov cost), and with cheap control (D12 scaled by 1e-4)."""
 
-import importlib.util
-from pathlib import Path
 
 import pytest
 
-_PATH = Path(__file__).resolve().parents[1] / "benchmarks" / "random_plants.py"
-
-
-def _suite():
-    spec = importlib.util.spec_from_file_location("random_plants", _PATH)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("method", ["sf_hinf", "lqr", "h2_sf"])
-def test_random_plants_no_false_pass_and_no_unjustified_failure(method):
-    mod = _suite()
+def test_random_plants_no_false_pass_and_no_unjustified_failure(method, random_suite):
+    mod = random_suite
     rows = [mod.classify(i, method) for i in range(112)]
     s = mod.summary(rows)
     assert s["false_pass"] == 0, [r for r in rows if r["class"] == "false_pass"]
@@ -30,30 +20,30 @@ def test_random_plants_no_false_pass_and_no_unjustified_failure(method):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("method", ["lqr", "h2_sf"])
-def test_cheap_control_random_plants_no_false_pass_and_no_unjustified_failure(method):
+def test_cheap_control_random_plants_no_false_pass_and_no_unjustified_failure(method, random_suite):
     """D12 scaled by 1e-4 (control weight 1e-8): no design may pass that the CARE optimum and
     the balanced Lyapunov re-check contradict, and every plant whose CARE has a stabilising
     solution is solved — 22 of them (LQR and H2 each, session 20) by the Riccati certificate
     (lmi/h2_riccati.py) after the SDP's design failed verify."""
-    mod = _suite()
+    mod = random_suite
     rows = [mod.classify(i, method, 1e-4) for i in range(112)]
     s = mod.summary(rows)
     assert s["false_pass"] == 0, [r for r in rows if r["class"] == "false_pass"]
     assert s["unjustified_exit1"] == 0, [r["i"] for r in rows if r["class"] == "unjustified_exit1"]
 
 
-def test_random_plant_generator_is_seeded_and_covers_the_categories():
+def test_random_plant_generator_is_seeded_and_covers_the_categories(random_suite):
     """Same plant for the same index; the four categories in turn; the 'unstable' ones are."""
     import numpy as np
 
-    mod = _suite()
+    mod = random_suite
     (P1, c1), (P2, _) = mod.random_plant(8), mod.random_plant(8)
     assert np.array_equal(P1.A, P2.A) and c1 == "unstable"
     assert [mod.random_plant(i)[1] for i in range(4)] == list(mod.CATEGORIES)
     assert np.linalg.eigvals(P1.A).real.max() > 0
 
 
-def test_plant_4_high_gain_loop_is_stable_and_verified():
+def test_plant_4_high_gain_loop_is_stable_and_verified(random_suite):
     """Plant 4 (n = 11, unstable): the gain at γ_b = 1.001 γ* has ‖K‖ ≈ 8e6 and a closed-loop
     pole at −0.0027 next to poles of magnitude 4e6. Independently of verify's eigenvalue test:
     the closed-loop Lyapunov equation AᵀP + PA = −I has a positive definite solution (stable),
@@ -63,7 +53,7 @@ def test_plant_4_high_gain_loop_is_stable_and_verified():
 
     from lmi_susp.lmi.hinf import hinf_state_feedback
 
-    mod = _suite()
+    mod = random_suite
     P, _ = mod.random_plant(4)
     d = hinf_state_feedback(P)
     A = np.asarray(P.close_state_feedback(d.K).A)
@@ -100,7 +90,7 @@ def test_cheap_control_scalar_by_hand(eps):
     assert dl.ok and abs(dl.objective / p - 1) < 1e-8 and verify(G, dl)["passed"]
 
 
-def test_cheap_control_lqr_plant_0_reaches_the_care_optimum():
+def test_cheap_control_lqr_plant_0_reaches_the_care_optimum(random_suite):
     """Suite plant 0 (n = 4, unstable) with D12 scaled by 1e-4: the LQR SDP's certified cost
     was 6.5 % below the CARE optimum (status optimal, verify failing on the H2 re-check); with
     the inputs balanced (h2._input_balance) the design passes and its closed-loop cost, by a
@@ -111,7 +101,7 @@ def test_cheap_control_lqr_plant_0_reaches_the_care_optimum():
     from lmi_susp.check.verify import verify
     from lmi_susp.lmi.h2 import lqr_state_feedback, lqr_weights
 
-    mod = _suite()
+    mod = random_suite
     P, _ = mod.random_plant(0, 1e-4)
     _, Pr = lqr_riccati(P.A, P.B2, *lqr_weights(P))
     opt = float(np.trace(P.B1.T @ Pr @ P.B1))
@@ -121,7 +111,7 @@ def test_cheap_control_lqr_plant_0_reaches_the_care_optimum():
     assert stable and abs(cost / opt - 1) < 1e-6
 
 
-def test_verify_rejects_an_lqr_cost_away_from_the_care_optimum():
+def test_verify_rejects_an_lqr_cost_away_from_the_care_optimum(random_suite):
     """A nominal LQR design whose certified cost is 1 % above (or below) the CARE optimum does
     not pass verify, which names the Riccati optimum; the exact cost passes."""
     import copy
@@ -129,7 +119,7 @@ def test_verify_rejects_an_lqr_cost_away_from_the_care_optimum():
     from lmi_susp.check.verify import verify
     from lmi_susp.lmi.h2 import lqr_state_feedback
 
-    mod = _suite()
+    mod = random_suite
     P, _ = mod.random_plant(5)
     d = lqr_state_feedback(P)
     assert verify(P, d)["passed"]
@@ -140,7 +130,7 @@ def test_verify_rejects_an_lqr_cost_away_from_the_care_optimum():
         assert not v["passed"] and "Riccati optimum" in v["reason"]
 
 
-def test_cheap_control_hinf_without_a_riccati_level_falls_back_to_the_lmi():
+def test_cheap_control_hinf_without_a_riccati_level_falls_back_to_the_lmi(random_suite):
     """Suite plant 0 with D12 scaled by 1e-4: the game Riccati bracket finds no level (its R_γ
     test fails at every γ) and hinf_state_feedback raised ValueError; it now says so in the
     attempts and the min-γ LMI decides. The gain is verified independently (closed-loop poles
@@ -150,7 +140,7 @@ def test_cheap_control_hinf_without_a_riccati_level_falls_back_to_the_lmi():
     from lmi_susp.check.norms import hinf_norm
     from lmi_susp.lmi.hinf import hinf_state_feedback
 
-    mod = _suite()
+    mod = random_suite
     P, _ = mod.random_plant(0, 1e-4)
     d = hinf_state_feedback(P)
     assert d.ok and d.info["gamma_opt_source"] == "lmi"

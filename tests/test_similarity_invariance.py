@@ -8,9 +8,6 @@ The issue's baseline: 2 of 16 plants lost their controller after such a similari
 moved by 1.0e-3; with one Gramian balancing pass, 3 H∞, 5 LQR and 2 H2 designs of the 5 badly
 scaled plants failed here (plant.state_balancing)."""
 
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 import pytest
 
@@ -20,14 +17,6 @@ from lmi_susp.lmi.h2 import h2_state_feedback, lqr_state_feedback, lqr_weights
 from lmi_susp.lmi.hinf import hinf_state_feedback
 from lmi_susp.plant import scale
 
-_PATH = Path(__file__).resolve().parents[1] / "benchmarks" / "random_plants.py"
-
-
-def _suite():
-    spec = importlib.util.spec_from_file_location("random_plants", _PATH)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
 
 
 def _similarity(n: int, seed: int):
@@ -54,8 +43,8 @@ def _reference(P, method):
     return float(np.trace(P.B1.T @ Pr @ P.B1))
 
 
-def _check(i, method):
-    P, cat = _suite().random_plant(i)
+def _check(suite, i, method):
+    P, cat = suite.random_plant(i)
     if method == "h2_sf" and np.any(P.D11):
         pytest.skip("D11 ≠ 0: no finite H2 optimum (the suite's honest case)")
     T = _similarity(P.n, i)
@@ -71,11 +60,11 @@ def _check(i, method):
 
 
 @pytest.mark.parametrize("i", [2, 6, 18])
-def test_balancing_undoes_the_similarity(i):
+def test_balancing_undoes_the_similarity(i, random_suite):
     """The badly scaled plants (Gramians spanning > 1e10) after the similarity: the balanced
     state matrix is as well conditioned as the balanced original (one regularised Gramian pass
     left cond 1e5–2e8 against 30–160)."""
-    P, _ = _suite().random_plant(i)
+    P, _ = random_suite.random_plant(i)
     PT = P.transformed(_similarity(P.n, i))
     assert np.linalg.cond(PT.A) > 1e13  # the plant as given: hopeless for an SDP
     c, cT = np.linalg.cond(scale(P)[0].A), np.linalg.cond(scale(PT)[0].A)
@@ -84,5 +73,5 @@ def test_balancing_undoes_the_similarity(i):
 
 @pytest.mark.parametrize("method", ["sf_hinf", "lqr", "h2_sf"])
 @pytest.mark.parametrize("i", range(20))
-def test_similarity_of_cond_1e4_keeps_the_optimum(i, method):
-    _check(i, method)
+def test_similarity_of_cond_1e4_keeps_the_optimum(i, method, random_suite):
+    _check(random_suite, i, method)

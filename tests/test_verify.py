@@ -96,25 +96,14 @@ def test_a_defective_eigenvalue_at_the_axis_is_not_called_stable():
     assert hurwitz(np.array([[-1.0, 1.0], [0.0, -1.0]]))[0]
 
 
-def _suite_plant(i, d12_scale):
-    import importlib.util
-    from pathlib import Path
-
-    path = Path(__file__).resolve().parents[1] / "benchmarks" / "random_plants.py"
-    spec = importlib.util.spec_from_file_location("random_plants", path)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod.random_plant(i, d12_scale)[0]
-
-
-def test_a_riccati_reference_beaten_by_the_verified_loop_is_not_held_against_the_design():
+def test_a_riccati_reference_beaten_by_the_verified_loop_is_not_held_against_the_design(random_suite):
     """Cheap control (suite plant 68, D12 × 1e-4): the Riccati bisection claims γ* = 21.2, but
     the LMI design's closed loop has ‖T‖∞ = 5.85 (Hamiltonian, computed here): the reference is
     refuted and verification passes, saying so; a γ* below a reference that its loop does not
     beat still fails (test_a_claimed_optimum_below_the_riccati_optimum_fails)."""
     from lmi_susp.check.riccati import hinf_sf_gamma
 
-    P = _suite_plant(68, 1e-4)
+    P = random_suite.random_plant(68, 1e-4)[0]
     g_ric = hinf_sf_gamma(P)
     d = hinf_state_feedback(P)
     norm = hinf_norm(P.close_state_feedback(d.K))[0]
@@ -124,10 +113,10 @@ def test_a_riccati_reference_beaten_by_the_verified_loop_is_not_held_against_the
     assert v["riccati_reference"].startswith("contradicted by the verified closed loop")
 
 
-def test_a_claimed_optimum_below_the_riccati_optimum_fails():
+def test_a_claimed_optimum_below_the_riccati_optimum_fails(random_suite):
     from lmi_susp.check.riccati import hinf_sf_gamma
 
-    P = _suite_plant(5, 1.0)
+    P = random_suite.random_plant(5)[0]
     d = hinf_state_feedback(P)
     d.gamma_opt = 0.9 * hinf_sf_gamma(P)  # its loop's norm is ≥ the true optimum
     v = verify(P, d)

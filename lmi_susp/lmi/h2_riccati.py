@@ -216,14 +216,9 @@ def lqr_riccati_certificate(A, B, Q, R, N, W) -> tuple[dict | None, str]:
             cost = float(np.trace(Wh @ Pc))
             best = (eps, top, cost)
             if ok and _window(cost, J):
-                return ({"K": K, "P": sym(Ti.T @ Pc @ Ti), "objective": cost,
-                         "lmis": {"lqr_lmi": M}, "eps": eps, "margin": -top, "cond_T": kappa,
-                         "candidate": name},
-                        f"riccati certificate: {name}, ε = {eps:.2g}, margin {-top:.2g}, "
-                        f"cost {cost / J - 1:+.1e} from CARE")
-    eps, top, cost = best
-    return None, (f"riccati certificate: no strict point (last ε = {eps:.2g}: λ_max = {top:.2g}, "
-                  f"cost {cost / J - 1:+.1e} from CARE)")
+                return _accepted(K, sym(Ti.T @ Pc @ Ti), cost, J, {"lqr_lmi": M}, eps, top, kappa,
+                                 f"{name}, ", candidate=name)
+    return _no_point(best, J)
 
 
 def h2_riccati_certificate(P) -> tuple[dict | None, str]:
@@ -287,11 +282,23 @@ def h2_riccati_certificate(P) -> tuple[dict | None, str]:
         cost = float(np.trace(Bh.T @ Pc @ Bh))
         best = (eps, top, cost)
         if ok and _window(cost, J):
-            return ({"K": K, "P": sym(Ti.T @ Pc @ Ti), "objective": cost,
-                     "lmis": {"h2_lyapunov_dual": M}, "eps": eps, "margin": -top,
-                     "cond_T": kappa},
-                    f"riccati certificate: ε = {eps:.2g}, margin {-top:.2g}, "
-                    f"cost {cost / J - 1:+.1e} from CARE")
+            return _accepted(K, sym(Ti.T @ Pc @ Ti), cost, J, {"h2_lyapunov_dual": M}, eps, top,
+                             kappa, "")
+    return _no_point(best, J)
+
+
+def _accepted(K, P, cost: float, J: float, lmis: dict, eps: float, top: float, kappa: float,
+              tag: str, **extra) -> tuple[dict, str]:
+    """The certificate of an accepted ``ε`` (``top`` = its largest relative eigenvalue, < 0) and
+    its attempt line."""
+    return ({"K": K, "P": P, "objective": cost, "lmis": lmis, "eps": eps, "margin": -top,
+             "cond_T": kappa, **extra},
+            f"riccati certificate: {tag}ε = {eps:.2g}, margin {-top:.2g}, "
+            f"cost {cost / J - 1:+.1e} from CARE")
+
+
+def _no_point(best, J: float) -> tuple[None, str]:
+    """No accepted ``ε``: the attempt line naming the last one tried (``best = (ε, λ_max, cost)``)."""
     eps, top, cost = best
     return None, (f"riccati certificate: no strict point (last ε = {eps:.2g}: λ_max = {top:.2g}, "
                   f"cost {cost / J - 1:+.1e} from CARE)")
