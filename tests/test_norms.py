@@ -232,7 +232,9 @@ def test_hinf_stress_vs_slicot():
     """300 random systems: up to 7 modes with ζ ∈ [1e-5, 0.6], ω ∈ [0.01, 1000] rad/s, every
     fifth one with states scaled by 1e±3. Agreement with ab13dd to 1e-7 relative (for
     ζ ~ 1e-5 near 0.01 rad/s next to 1000 rad/s poles, cond(jωI − A) ~ 1e10 and the floating-point
-    evaluation of σ_max itself is only accurate to ~1e-8 — checked against 40-digit mpmath)."""
+    evaluation of σ_max itself is only accurate to ~1e-8 — checked against 40-digit mpmath), or,
+    where they differ, ab13dd provably low: 40-digit σ_max at our peak frequency above it and
+    equal to our value within 1e-7 (system 125, with the slycot of this install)."""
     rng = np.random.default_rng(1)
     for k in range(300):
         modes = [(10 ** rng.uniform(-5, -0.2), 10 ** rng.uniform(-2, 3))
@@ -244,7 +246,22 @@ def test_hinf_stress_vs_slicot():
             sys = control.ss(np.linalg.solve(T, sys.A @ T), np.linalg.solve(T, sys.B),
                              sys.C @ T, sys.D)
         ref = control.norm(sys, "inf", tol=1e-10, method="slycot")
-        assert hinf_norm(sys)[0] == pytest.approx(ref, rel=1e-7), k
+        g, w = hinf_norm(sys)
+        if g != pytest.approx(ref, rel=1e-7):  # then ab13dd must be the one that is low
+            attained = _sigma_max_mpmath(sys, w)
+            assert attained > ref * (1 + 1e-7) and g == pytest.approx(attained, rel=1e-7), k
+
+
+def _sigma_max_mpmath(sys, w: float) -> float:
+    """σ_max(G(jω)) in 40-digit arithmetic: a value the H∞ norm attains, so a lower bound on it
+    (system 125 of the stress test: ab13dd 6462412.48, attained at our peak 6462413.27)."""
+    import mpmath as mp
+
+    mp.mp.dps = 40
+    A, B, C, D = (np.asarray(x, float) for x in (sys.A, sys.B, sys.C, sys.D))
+    M = mp.matrix((-A).tolist()) + 1j * mp.mpf(w) * mp.eye(A.shape[0])
+    G = mp.matrix(C.tolist()) * mp.inverse(M) * mp.matrix(B.tolist()) + mp.matrix(D.tolist())
+    return float(max(mp.svd_c(G, compute_uv=False)))
 
 
 @pytest.mark.parametrize("seed", range(4))
