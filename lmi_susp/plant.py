@@ -433,12 +433,12 @@ def state_balancing(A, B, C, method: str = "auto", max_cond: float = 1e6):
     if method == "none" or n == 0:
         return np.eye(n), np.eye(n), "none"
     if method in ("auto", "gramian"):
-        T = _gramian_pass(A, B, C, max_cond)
-        if T is not None:
-            T, Tinv = T
+        first = _gramian_pass(A, B, C, max_cond)
+        if first is not None:
+            T, Tinv, _ = first
             for _ in range(GRAMIAN_PASSES - 1):
                 nxt = _gramian_pass(Tinv @ A @ T, Tinv @ B, C @ T, max_cond)
-                if nxt is None or np.linalg.cond(nxt[0]) < 10.0:
+                if nxt is None or nxt[2] < 10.0:
                     break
                 T, Tinv = T @ nxt[0], nxt[1] @ Tinv
             return T, Tinv, "gramian"
@@ -453,8 +453,8 @@ def state_balancing(A, B, C, method: str = "auto", max_cond: float = 1e6):
 
 
 def _gramian_pass(A, B, C, max_cond: float):
-    """One square-root balancing pass ``(T, T⁻¹)`` (:func:`state_balancing`), ``None`` when it
-    fails or ``cond T > max_cond``."""
+    """One square-root balancing pass ``(T, T⁻¹, cond T)`` (:func:`state_balancing`), ``None``
+    when it fails or ``cond T > max_cond``."""
     try:
         Lc = np.linalg.cholesky(_regularised_gramian(A, B))
         Lo = np.linalg.cholesky(_regularised_gramian(A.T, C.T))
@@ -463,9 +463,8 @@ def _gramian_pass(A, B, C, max_cond: float):
         Tinv = np.diag(s ** -0.5) @ U.T @ Lo.T
     except (np.linalg.LinAlgError, ValueError):
         return None
-    if np.all(np.isfinite(T)) and np.linalg.cond(T) <= max_cond:
-        return T, Tinv
-    return None
+    cond = float(np.linalg.cond(T)) if np.all(np.isfinite(T)) else np.inf
+    return (T, Tinv, cond) if cond <= max_cond else None
 
 
 def solution_coordinates(X, floor: float = 1e-12):

@@ -18,7 +18,7 @@ from __future__ import annotations
 import cvxpy as cp
 import numpy as np
 
-__all__ = ["EPS", "STRICT", "sym", "brl_matrix", "min_gain_constraints", "holds", "gain"]
+__all__ = ["EPS", "STRICT", "sym", "brl_matrix", "min_gain_constraints", "holds", "strictly_holds", "gain"]
 
 #: Strictness margin for ``X ≻ 0`` in scaled coordinates (entries there are of order one).
 EPS = 1e-9
@@ -92,6 +92,17 @@ def holds(mats: dict, tol: float = 1e-9, strict: bool = False) -> bool:
         if (top >= lim) if strict else (top > lim):
             return False
     return True
+
+
+def strictly_holds(numeric):
+    """``strictly_feasible()`` for :func:`lmi_susp.lmi.solve.accept_strict`: whether the LMIs that
+    ``numeric()`` re-evaluates in numpy at the solver's point (``None`` before a solve) all hold
+    strictly (:func:`holds` with ``strict``)."""
+    def strictly_feasible():
+        mats = numeric()
+        return mats is not None and holds(mats, strict=True)
+
+    return strictly_feasible
 
 
 def gain(Y, X):

@@ -38,7 +38,7 @@ from ..plant import (GeneralizedPlant, scale, solution_coordinates, state_balanc
                      state_feedback_plant)
 from ..check.norms import h2_norm
 from ..check.riccati import lqr_riccati
-from .blocks import EPS, gain, holds, sym
+from .blocks import EPS, gain, holds, strictly_holds, sym
 from .h2_riccati import h2_riccati_certificate, lqr_riccati_certificate, riccati_fallback
 from .reuse import program
 from .size import check_dimensions
@@ -573,6 +573,7 @@ def _h2_backoff(Ps: GeneralizedPlant, level: float, solver: str) -> Design | Non
     prob = cp.Problem(cp.Maximize(t), [X >> t * np.eye(n), sym(M1) << -t * np.eye(M1.shape[0]),
                                        sym(M2) << -t * np.eye(M2.shape[0]), cp.trace(Z) <= level,
                                        t <= 1])
+
     def numeric():
         if X.value is None or Y.value is None or Z.value is None:
             return None
@@ -580,13 +581,9 @@ def _h2_backoff(Ps: GeneralizedPlant, level: float, solver: str) -> Design | Non
         m1, m2 = h2_matrices(Ps, Xv, Y.value, sym(Z.value))
         return {"h2_lyapunov": m1, "h2_output": m2, "X>0": -Xv}
 
-    def strictly_feasible():
-        mats = numeric()
-        return mats is not None and holds(mats, strict=True)
-
     # a margin, not an optimum, is wanted: Clarabel's own tolerances, no tightening
     _, last, info = solve_path([("margin at the back-off level", prob, own_tolerances(solver))], solver,
-                               accept=accept_strict(strictly_feasible, {}))
+                               accept=accept_strict(strictly_holds(numeric), {}))
     lmis = numeric()
     if last.status not in SOLVED or lmis is None or not holds(lmis, strict=True):
         return None

@@ -47,7 +47,7 @@ from ..plant import (
     state_balancing,
     state_feedback_plant,
 )
-from .blocks import EPS, STRICT, brl_matrix, gain, holds, min_gain_constraints, sym
+from .blocks import EPS, STRICT, brl_matrix, gain, holds, min_gain_constraints, strictly_holds, sym
 from .channels import channel
 from .hinf_riccati import riccati_bracket, riccati_certificate
 from .mixed import state_feedback_program
@@ -262,16 +262,16 @@ def _auto_riccati(P, backoff: float, scaling: str):
     choice = f"riccati: one SDP at the Riccati level estimated {est} > {LARGE_LEVEL_S:g} s"
     try:
         d = riccati_state_feedback(P, backoff=backoff, scaling=scaling)
-        tried = [f"route riccati: {a}" for a in d.solver.attempts]
+        failed = list(d.solver.attempts)
     except ValueError as err:  # the game Riccati equation found no level
-        d, tried = None, [f"route riccati: {err}"]
+        d, failed = None, [str(err)]
     if d is not None and d.ok:
         d.info["route_choice"] = choice
         return d, choice, []
     if too_large is not None:
         raise ProblemError(too_large.field, f"{too_large.reason}; the Riccati route (no SDP) "
-                                            f"failed too ({tried[0][len('route riccati: '):]})")
-    return None, choice + "; the Riccati route failed, SDP", tried
+                                            f"failed too ({failed[0]})")
+    return None, choice + "; the Riccati route failed, SDP", [f"route riccati: {a}" for a in failed]
 
 
 def _with_route(d: Design, choice, tried) -> Design:
@@ -456,11 +456,7 @@ def _level_checks(P, X, Y, level: float):
         Xv = sym(X.value)
         return {"brl": _sf_brl(P, Xv, Y.value, level), "X>0": -Xv}
 
-    def strictly_feasible():
-        mats = numeric()
-        return mats is not None and holds(mats, strict=True)
-
-    return numeric, strictly_feasible
+    return numeric, strictly_holds(numeric)
 
 
 def _worse(r2: dict, r: dict, objective: str) -> bool:

@@ -364,28 +364,37 @@ def riccati_bracket(plant: GeneralizedPlant, rtol: float = 1e-4, max_calls: int 
     return hi
 
 
-def _riccati_solutions(plant: GeneralizedPlant, gamma: float):
-    """Stabilising solutions ``(X∞, Y∞)`` of the two Riccati equations of :func:`riccati_xy` at
-    ``γ`` (symmetrised), or ``None`` when scipy finds none or a non-finite one."""
+def hinf_riccati_solution(plant: GeneralizedPlant, gamma: float, filter_eq: bool = False,
+                          eps: float = 0.0):
+    """Stabilising solution of the control (``X∞``) or, with ``filter_eq``, the filter (``Y∞``)
+    Riccati equation of :func:`riccati_xy` at ``γ``, its constant term (``C1ᵀC1``, ``B1B1ᵀ``)
+    raised by ``eps`` times its norm times ``I`` (the regularisation of the Riccati route,
+    :mod:`lmi_susp.lmi.hinf_output_riccati`); symmetrised, or ``None`` when scipy finds none or a
+    non-finite one."""
     import scipy.linalg
 
-    A, B1, B2, C1, C2 = plant.A, plant.B1, plant.B2, plant.C1, plant.C2
-    D11, D12, D21 = plant.D11, plant.D12, plant.D21
-    nw, nu, nz, ny = plant.nw, plant.nu, plant.nz, plant.ny
-    D1 = np.hstack([D11, D12])
-    R = D1.T @ D1 - np.diag(np.r_[np.full(nw, gamma ** 2), np.zeros(nu)])
-    Dc = np.vstack([D11, D21])
-    Rt = Dc @ Dc.T - np.diag(np.r_[np.full(nz, gamma ** 2), np.zeros(ny)])
+    A, B1, C1, D11 = plant.A, plant.B1, plant.C1, plant.D11
+    if filter_eq:
+        A, B, Dk, Q, nk, nl = (A.T, np.vstack([C1, plant.C2]).T, np.vstack([D11, plant.D21]).T,
+                               B1 @ B1.T, plant.nz, plant.ny)
+        S = B1 @ Dk
+    else:
+        B, Dk, Q, nk, nl = np.hstack([B1, plant.B2]), np.hstack([D11, plant.D12]), C1.T @ C1, \
+            plant.nw, plant.nu
+        S = C1.T @ Dk
+    R = Dk.T @ Dk - np.diag(np.r_[np.full(nk, gamma ** 2), np.zeros(nl)])
+    Q = Q + eps * max(np.linalg.norm(Q, 2), 1e-300) * np.eye(plant.n)
     try:
-        Xi = scipy.linalg.solve_continuous_are(A, np.hstack([B1, B2]), C1.T @ C1, R, s=C1.T @ D1)
-        Yi = scipy.linalg.solve_continuous_are(A.T, np.vstack([C1, C2]).T, B1 @ B1.T, Rt,
-                                               s=B1 @ Dc.T)
+        Z = sym(scipy.linalg.solve_continuous_are(A, B, Q, R, s=S))
     except (np.linalg.LinAlgError, ValueError):
         return None
-    Xi, Yi = sym(Xi), sym(Yi)
-    if not (np.all(np.isfinite(Xi)) and np.all(np.isfinite(Yi))):
-        return None
-    return Xi, Yi
+    return Z if np.all(np.isfinite(Z)) else None
+
+
+def _riccati_solutions(plant: GeneralizedPlant, gamma: float):
+    """Both solutions ``(X∞, Y∞)`` of :func:`hinf_riccati_solution` at ``γ``, or ``None``."""
+    Xi, Yi = hinf_riccati_solution(plant, gamma), hinf_riccati_solution(plant, gamma, True)
+    return None if Xi is None or Yi is None else (Xi, Yi)
 
 
 def riccati_xy(plant: GeneralizedPlant, gamma: float):
@@ -498,6 +507,12 @@ def _phase1(sp: GeneralizedPlant, solver: str, eps: float, rho: float, normalise
     def min_gamma(plant, final, label):
         """Solve; a projected locate solve that ends without a point is repeated in SGC form, and
         so is, with ``projected_final``, a projected final solve that does not end optimal."""
+        def again_in_sgc(si, label2):
+            prob, v = program(plant, True)
+            s2 = _solve(prob, solver)
+            attempts.append(f"{label2}: {s2.status}")
+            return v, SolverInfo.merged([si, s2], s2.status, [])
+
         if final and projected_final and formulation == "hybrid":
             prob, v = build_projected(plant, eps=eps, rho=rho)
             si = _solve(prob, solver)
@@ -505,19 +520,13 @@ def _phase1(sp: GeneralizedPlant, solver: str, eps: float, rho: float, normalise
                 attempts.append(f"{label} (projected): {si.status}")
                 return v, si
             attempts.append(f"{label} (projected, then sgc): {si.status}")
-            prob, v = program(plant, True)
-            s2 = _solve(prob, solver)
-            attempts.append(f"{label}: {s2.status}")
-            return v, SolverInfo.merged([si, s2], s2.status, [])
+            return again_in_sgc(si, label)
         prob, v = program(plant, final)
         si = _solve(prob, solver)
         tag = "" if final else locate
         attempts.append(f"{label}{tag}: {si.status}")
         if tag and si.status not in SOLVED:
-            prob, v = program(plant, True)
-            s2 = _solve(prob, solver)
-            attempts.append(f"{label} (locate, sgc): {s2.status}")
-            si = SolverInfo.merged([si, s2], s2.status, [])
+            return again_in_sgc(si, f"{label} (locate, sgc)")
         return v, si
 
     v, si = min_gamma(sp, not normalise, "min γ")

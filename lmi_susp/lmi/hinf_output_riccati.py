@@ -90,7 +90,8 @@ from ..errors import ProblemError
 from ..plant import GeneralizedPlant, as_plant, scale
 from .assumptions import stabilisability_defect
 from .blocks import sym
-from .hinf_output import METHOD, certify_sgc, remove_d22, explicit_sgc, restore_d22, riccati_bracket
+from .hinf_output import (METHOD, certify_sgc, explicit_sgc, hinf_riccati_solution, remove_d22,
+                          restore_d22, riccati_bracket)
 from .status import FAILED, INFEASIBLE, OPTIMAL
 
 __all__ = ["riccati_assumptions", "regularised_xy", "projected_lmis", "riccati_output_feedback"]
@@ -127,25 +128,11 @@ def riccati_assumptions(plant: GeneralizedPlant) -> str | None:
 
 
 def _riccati(plant: GeneralizedPlant, gamma: float, eps: float, filter_eq: bool):
-    """Stabilising solution of the control (``X∞``) or, with ``filter_eq``, the filter (``Y∞``)
-    Riccati equation of the module docstring at ``gamma`` with the relative regularisation
-    ``eps``; ``None`` when scipy finds none or it is not positive definite."""
-    A, B1, C1, D11 = plant.A, plant.B1, plant.C1, plant.D11
-    if filter_eq:
-        A, B, Dk, Q, nk, nl = (A.T, np.vstack([C1, plant.C2]).T, np.vstack([D11, plant.D21]).T,
-                               B1 @ B1.T, plant.nz, plant.ny)
-        S = B1 @ Dk
-    else:
-        B, Dk, Q, nk, nl = np.hstack([B1, plant.B2]), np.hstack([D11, plant.D12]), C1.T @ C1, \
-            plant.nw, plant.nu
-        S = C1.T @ Dk
-    R = Dk.T @ Dk - sla.block_diag(gamma ** 2 * np.eye(nk), np.zeros((nl, nl)))
-    Q = Q + eps * max(np.linalg.norm(Q, 2), 1e-300) * np.eye(plant.n)
-    try:
-        Z = sym(sla.solve_continuous_are(A, B, Q, R, s=S))
-    except (np.linalg.LinAlgError, ValueError):
-        return None
-    if not np.all(np.isfinite(Z)) or np.linalg.eigvalsh(Z).min() <= 0:
+    """The regularised control (``X∞``) or, with ``filter_eq``, filter (``Y∞``) Riccati solution of
+    the module docstring at ``gamma`` (:func:`lmi_susp.lmi.hinf_output.hinf_riccati_solution`);
+    ``None`` when there is none or it is not positive definite."""
+    Z = hinf_riccati_solution(plant, gamma, filter_eq, eps)
+    if Z is None or np.linalg.eigvalsh(Z).min() <= 0:
         return None
     return Z
 
